@@ -338,6 +338,55 @@ pub fn triangulate(exterior: &[Point], holes: &[Vec<Point>]) -> Vec<Vec<Point>> 
     tris
 }
 
+fn is_convex(poly: &[Point]) -> bool {
+    let n = poly.len();
+    (0..n).all(|i| cross(poly[i], poly[(i + 1) % n], poly[(i + 2) % n]) >= -1e-9)
+}
+
+/// Hertel–Mehlhorn: merges neighbouring convex pieces (counter-clockwise in the positive
+/// orientation, sharing an edge) while their union stays convex, so a triangulation becomes
+/// a few convex pieces (the T's two boxes rather than a dozen triangles).
+pub fn merge_convex(mut pieces: Vec<Vec<Point>>) -> Vec<Vec<Point>> {
+    loop {
+        let mut merged = false;
+        'outer: for i in 0..pieces.len() {
+            for j in i + 1..pieces.len() {
+                if let Some(u) = union_if_convex(&pieces[i], &pieces[j]) {
+                    pieces[i] = u;
+                    pieces.swap_remove(j);
+                    merged = true;
+                    break 'outer;
+                }
+            }
+        }
+        if !merged {
+            return pieces;
+        }
+    }
+}
+
+fn union_if_convex(a: &[Point], b: &[Point]) -> Option<Vec<Point>> {
+    let (na, nb) = (a.len(), b.len());
+    for i in 0..na {
+        let (p, q) = (a[i], a[(i + 1) % na]);
+        for j in 0..nb {
+            // The shared edge runs the other way round in the neighbour.
+            if b[j] == q && b[(j + 1) % nb] == p {
+                let mut u = Vec::with_capacity(na + nb - 2);
+                for k in 0..na {
+                    u.push(a[(i + 1 + k) % na]);
+                }
+                // a from q round to p, then b after p round to before q.
+                for k in 2..nb {
+                    u.push(b[(j + k) % nb]);
+                }
+                return is_convex(&u).then_some(u);
+            }
+        }
+    }
+    None
+}
+
 fn segments_cross(a: Point, b: Point, c: Point, d: Point) -> bool {
     let d1 = cross(c, d, a);
     let d2 = cross(c, d, b);
@@ -378,6 +427,25 @@ mod tests {
         let tris = triangulate(&ext, std::slice::from_ref(&hole));
         let area: f64 = tris.iter().map(|t| signed_area(t).abs()).sum();
         assert!((area - 84.0).abs() < 1e-6, "{area}");
+    }
+
+    #[test]
+    fn merges_a_triangulated_tee_into_boxes() {
+        let tee = vec![
+            [-60.0, 0.0],
+            [60.0, 0.0],
+            [60.0, 30.0],
+            [15.0, 30.0],
+            [15.0, 120.0],
+            [-15.0, 120.0],
+            [-15.0, 30.0],
+            [-60.0, 30.0],
+        ];
+        let tris = triangulate(&tee, &[]);
+        let pieces = merge_convex(tris);
+        let area: f64 = pieces.iter().map(|t| signed_area(t).abs()).sum();
+        assert!((area - 6300.0).abs() < 1e-6, "{area}");
+        assert!(pieces.len() <= 3, "{} pieces", pieces.len());
     }
 
     #[test]

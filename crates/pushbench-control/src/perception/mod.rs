@@ -30,6 +30,7 @@ pub mod track;
 
 use std::sync::Arc;
 
+use pushbench_sim::env::DEFAULT_GOAL;
 use pushbench_sim::geometry::Point;
 use pushbench_sim::render::Rgb8Image;
 use pushbench_sim::spec::{ShapeSpec, TaskSpec};
@@ -91,6 +92,7 @@ pub struct Perception {
     excused: Vec<bool>,
     wall_zone: Vec<bool>,
     evidence: Option<ShapeEvidence>,
+    gauge: [f64; 3],
     tracker: Tracker,
     frames: usize,
 }
@@ -111,6 +113,7 @@ impl Perception {
         self.spec = Some(spec.clone());
         self.recovered = None;
         self.evidence = None;
+        self.gauge = [0.0; 3];
         self.calibration = None;
         self.goal = None;
         self.tracker = Tracker::new();
@@ -255,38 +258,50 @@ impl Perception {
     }
 
     /// Blind episodes: adds the frame to the shape evidence and, at the scheduled frames,
-    /// rebuilds the template from it (a failed rebuild keeps the current one).
+    /// rebuilds the template from it and re-anchors its body frame on the visible goal (a
+    /// failed rebuild keeps the current template).
+    ///
+    /// The evidence stays in the body frame of the first recovery; `gauge` maps it to the
+    /// current one (re-anchoring moves the current frame, never the evidence).
     fn gather_shape_evidence(&mut self, pose: [f64; 3], camera: &Camera, template: &ShapeTemplate) {
-        let Some(ev) = self.evidence.as_mut() else {
-            return;
-        };
+        let Some(ev) = self.evidence.as_mut() else { return };
         let painted = [
             pose[0] + palette::BLOCK_DRAW_SHIFT_PX[0],
             pose[1] + palette::BLOCK_DRAW_SHIFT_PX[1],
             pose[2],
         ];
-        ev.add(
-            &self.seg,
-            camera,
-            &self.xs,
-            &self.ys,
-            painted,
-            template.radius_px,
-            &self.excused,
-        );
+        let in_evidence_frame = template::compose(painted, self.gauge);
+        ev.add(&self.seg, camera, &self.xs, &self.ys, in_evidence_frame, template.radius_px, &self.excused);
         if !shape_recovery::REBUILD_AT_FRAMES.contains(&ev.frames) {
             return;
         }
-        if let Ok((t, pieces)) = ev.rebuild(template) {
-            let t = Arc::new(t);
-            if let Some(r) = self.recovered.as_mut() {
-                r.template = t.clone();
-                r.pieces = pieces;
-                r.rebuilds += 1;
+        let Ok((ext, holes)) = ev.rebuild(template, self.gauge) else { return };
+        let to_current = |r: &[Point]| -> Vec<Point> {
+            r.iter().map(|&v| fit::to_world(self.gauge, v)).collect()
+        };
+        let (mut ext, mut holes) = (to_current(&ext), holes.iter().map(|h| to_current(h)).collect::<Vec<_>>());
+        let Ok(mut t) = ShapeTemplate::new(ext.clone(), holes.clone(), &[]) else { return };
+        let goal = self.spec.as_ref().map_or(DEFAULT_GOAL, |s| s.goal);
+        if let Some(delta) =
+            shape_recovery::reanchor(&self.seg, camera, &self.xs, &self.ys, &t, goal)
+        {
+            let moved = |r: &[Point]| -> Vec<Point> { r.iter().map(|&v| fit::to_world(delta, v)).collect() };
+            ext = moved(&ext);
+            holes = holes.iter().map(|h| moved(h)).collect();
+            if let Ok(t2) = ShapeTemplate::new(ext, holes, &[]) {
+                t = t2;
+                self.gauge = template::compose(delta, self.gauge);
+                let inv = template::invert(delta);
+                self.tracker.regauge(|p| template::compose(p, inv));
             }
-            self.template = Some(t.clone());
-            self.paint_background(&t);
         }
+        let t = Arc::new(t);
+        if let Some(r) = self.recovered.as_mut() {
+            r.template = t.clone();
+            r.rebuilds += 1;
+        }
+        self.template = Some(t.clone());
+        self.paint_background(&t);
     }
 
     fn fit_frame(&mut self) -> Result<Estimate, ControlError> {

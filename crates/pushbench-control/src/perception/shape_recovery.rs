@@ -20,7 +20,7 @@ use pushbench_sim::geometry::{Point, signed_area};
 use pushbench_sim::spec::ShapeSpec;
 
 use super::calibrate::{Camera, to_body};
-use super::contour::{iso_contours, nest, positive, simplify_ring, triangulate};
+use super::contour::{iso_contours, merge_convex, nest, positive, simplify_ring, triangulate};
 use super::fit::{Appearance, FitProblem, to_world};
 use super::goal::goal_occluders;
 use super::palette::{BLOCK_DRAW_SHIFT_PX, BLOCK_REACH_PX};
@@ -30,6 +30,8 @@ use crate::ControlError;
 
 /// Simplification tolerance of the recovered outline, px (the letters were simplified at 2).
 pub const RECOVERY_SIMPLIFY_PX: f64 = 0.75;
+/// Simplification tolerance of the polygon handed to a controller, px (the letters' own).
+pub const SPEC_SIMPLIFY_PX: f64 = 2.0;
 /// Grid step of the eroded outline's contouring, px.
 pub const RECOVERY_GRID_PX: f64 = 1.0;
 
@@ -38,8 +40,6 @@ pub const RECOVERY_GRID_PX: f64 = 1.0;
 pub struct RecoveredShape {
     /// Template built from the recovered polygon (body frame).
     pub template: Arc<ShapeTemplate>,
-    /// Convex pieces (triangles) of the recovered polygon, body frame, px.
-    pub pieces: Vec<Vec<Point>>,
     /// Pusher radius measured from its disc, px.
     pub pusher_radius_px: Option<f64>,
     /// RMS colour residual of the registration onto the goal region.
@@ -51,12 +51,24 @@ pub struct RecoveredShape {
 }
 
 impl RecoveredShape {
-    /// The recovered polygon as a spec shape (exterior, holes, convex pieces).
+    /// The recovered polygon as a spec shape for a controller: simplified like the letters
+    /// themselves (Douglas–Peucker at [`SPEC_SIMPLIFY_PX`], so faces are few and long), and
+    /// cut into convex pieces (triangulation merged by Hertel–Mehlhorn).
     pub fn shape_spec(&self) -> ShapeSpec {
+        let simple = |r: &[Point]| positive(simplify_ring(r, SPEC_SIMPLIFY_PX));
+        let exterior = simple(&self.template.exterior);
+        let holes: Vec<Vec<Point>> = self
+            .template
+            .holes
+            .iter()
+            .map(|h| simple(h))
+            .filter(|h| h.len() >= 3 && signed_area(h).abs() > 20.0)
+            .collect();
+        let pieces = merge_convex(triangulate(&exterior, &holes));
         ShapeSpec {
-            exterior: self.template.exterior.clone(),
-            holes: self.template.holes.clone(),
-            pieces: self.pieces.clone(),
+            exterior,
+            holes,
+            pieces,
         }
     }
 }
@@ -162,7 +174,6 @@ pub fn recover(
         .map(|h| map(h))
         .filter(|h| signed_area(h).abs() > 20.0)
         .collect();
-    let pieces = triangulate(&exterior, &holes);
     let template = Arc::new(ShapeTemplate::new(exterior, holes, &[])?);
     // The block's first pose: provisional frame at c with angle 0, seen from the body frame.
     // world = c + body_prov, body_prov = registration⁻¹(goal(body)).
@@ -170,7 +181,6 @@ pub fn recover(
     let first_pose = [origin[0] + c[0], origin[1] + c[1], goal[2] - best.pose[2]];
     Ok(RecoveredShape {
         template,
-        pieces,
         pusher_radius_px: pusher_radius(seg, pitch),
         registration_rms: best.rms,
         first_pose,
@@ -284,12 +294,14 @@ impl ShapeEvidence {
         self.frames += 1;
     }
 
-    /// The shape the evidence shows (cells without evidence take the current template's
-    /// expected fraction), as a template and its convex pieces.
+    /// The outline the evidence shows, in the evidence's own body frame: cells without
+    /// evidence take the expected fraction of `current`, a template in the frame that
+    /// `to_current` maps the evidence frame to. Returns the exterior and the holes.
     pub fn rebuild(
         &self,
         current: &ShapeTemplate,
-    ) -> Result<(ShapeTemplate, Vec<Vec<Point>>), ControlError> {
+        to_current: [f64; 3],
+    ) -> Result<(Vec<Point>, Vec<Vec<Point>>), ControlError> {
         let cell = |k: usize| {
             [
                 self.origin[0] + (k % self.nx) as f64 * EVIDENCE_CELL_PX,
@@ -301,7 +313,7 @@ impl ShapeEvidence {
                 if self.weight[k] > 0.5 {
                     self.sum[k] / self.weight[k]
                 } else {
-                    let sd = current.sd(cell(k));
+                    let sd = current.sd(to_world(to_current, cell(k)));
                     super::palette::ramp(BLOCK_REACH_PX - sd, 1.2).0 as f32
                 }
             })
@@ -336,7 +348,43 @@ impl ShapeEvidence {
             .map(simple)
             .filter(|h| signed_area(h).abs() > 20.0)
             .collect();
-        let pieces = triangulate(&exterior, &holes);
-        Ok((ShapeTemplate::new(exterior, holes, &[])?, pieces))
+        Ok((exterior, holes))
     }
 }
+
+/// Re-anchors a rebuilt outline on the goal region of the current frame: the rigid motion
+/// `Δ = goal⁻¹ ∘ fit` that moves the outline's body frame onto the one the goal pose is
+/// expressed in. `None` when too little of the goal is visible to be sure (or the fit is
+/// implausible).
+pub fn reanchor(
+    seg: &Segmentation,
+    camera: &Camera,
+    xs: &[f64],
+    ys: &[f64],
+    template: &ShapeTemplate,
+    goal: [f64; 3],
+) -> Option<[f64; 3]> {
+    let mut excused = Vec::new();
+    goal_occluders(seg, &mut excused);
+    let pitch = camera.world_px_per_pixel();
+    let visible: f64 = seg.goal.iter().map(|&g| f64::from(g)).sum::<f64>() * pitch * pitch;
+    if visible < REANCHOR_MIN_VISIBLE * template.area_px2 {
+        return None;
+    }
+    let problem = FitProblem {
+        seg,
+        camera,
+        xs,
+        ys,
+        template,
+        appearance: Appearance::Goal,
+        excused: &excused,
+    };
+    let fit = problem.refine(goal, &super::fit::coarse_to_fine(pitch));
+    let delta = super::template::compose(super::template::invert(goal), fit.pose);
+    let plausible = delta[0].hypot(delta[1]) < 6.0 && delta[2].abs() < 0.05 && fit.rms < 25.0;
+    plausible.then_some(delta)
+}
+
+/// Share of the goal that must be visible for a re-anchoring.
+pub const REANCHOR_MIN_VISIBLE: f64 = 0.6;

@@ -338,6 +338,18 @@ pub fn turn_about_centroid(pose: [f64; 3], c: Point, delta_rad: f64) -> [f64; 3]
     ]
 }
 
+/// The rigid motion `a ∘ b` (first `b`, then `a`) of two poses `[x px, y px, θ rad]`.
+pub fn compose(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    let (s, c) = a[2].sin_cos();
+    [a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], a[2] + b[2]]
+}
+
+/// The inverse rigid motion of a pose.
+pub fn invert(a: [f64; 3]) -> [f64; 3] {
+    let (s, c) = a[2].sin_cos();
+    [-(c * a[0] + s * a[1]), s * a[0] - c * a[1], -a[2]]
+}
+
 /// `a − b` wrapped to (−π, π], rad.
 pub fn angle_diff(a: f64, b: f64) -> f64 {
     let tau = 2.0 * std::f64::consts::PI;
@@ -524,6 +536,19 @@ mod tests {
         }
         let spec = TaskSpec::for_task(Task::PushT, Visibility::Full).unwrap();
         assert_eq!(ShapeTemplate::from_spec(&spec).unwrap().symmetry.order, 1);
+    }
+
+    #[test]
+    fn pose_algebra() {
+        let a = [3.0, -2.0, 0.7];
+        let b = [10.0, 5.0, -1.9];
+        let id = compose(a, invert(a));
+        assert!(id.iter().all(|v| v.abs() < 1e-12), "{id:?}");
+        let ab = compose(a, b);
+        let p = [1.5, 2.5];
+        let direct = crate::perception::fit::to_world(ab, p);
+        let nested = crate::perception::fit::to_world(a, crate::perception::fit::to_world(b, p));
+        assert!((direct[0] - nested[0]).abs() < 1e-12 && (direct[1] - nested[1]).abs() < 1e-12);
     }
 
     #[test]

@@ -173,6 +173,13 @@ impl Tracker {
         self.lost_frames = 0;
     }
 
+    /// Re-expresses the tracked block poses after the body frame changed (a blind shape was
+    /// re-anchored): `f` maps a pose in the old frame to the new one.
+    pub fn regauge(&mut self, f: impl Fn([f64; 3]) -> [f64; 3]) {
+        self.block = self.block.map(&f);
+        self.block_prev = self.block_prev.map(&f);
+    }
+
     /// Keeps the prediction when a frame could not be fitted (counts lost frames).
     pub fn coast(&mut self) {
         self.lost_frames += 1;
