@@ -5,8 +5,45 @@ use pushbench_sim::geometry::{Point, signed_area};
 
 /// Closed iso-contours of `field` (row-major, `w × h`, pixel centres at integer coordinates)
 /// at `level`, in image coordinates. The field is treated as below `level` outside the image,
-/// so every contour closes. Saddles are resolved by the cell's mean.
+/// so every contour closes. Saddles are resolved by the cell's mean. Crossings are placed by
+/// linear interpolation.
 pub fn iso_contours(field: &[f32], w: usize, h: usize, level: f32) -> Vec<Vec<Point>> {
+    contours(field, w, h, level, None)
+}
+
+/// Inverse of the tent-kernel CDF of half width `h` (see [`super::palette::ramp`]).
+fn inverse_ramp(p: f64, h: f64) -> f64 {
+    let p = p.clamp(0.0, 1.0);
+    if p <= 0.5 {
+        -h + h * (2.0 * p).sqrt()
+    } else {
+        h - h * (2.0 * (1.0 - p)).sqrt()
+    }
+}
+
+/// Iso-0.5 contours of a painted-fraction image sampled every `pitch_px` world px, with
+/// crossings placed as the resize made them: a mixed pixel (fraction strictly between 0 and
+/// 1) has its edge within the resize's tent (half width `ramp_px`) of its sample point, at
+/// the offset its fraction says; between two pure pixels the edge is anywhere in the gap and
+/// goes half way. Linear interpolation over the 5-px gap of a 96-px frame would misplace
+/// every edge that a mixed pixel pins down.
+pub fn fraction_contours(
+    field: &[f32],
+    w: usize,
+    h: usize,
+    pitch_px: f64,
+    ramp_px: f64,
+) -> Vec<Vec<Point>> {
+    contours(field, w, h, 0.5, Some((pitch_px, ramp_px)))
+}
+
+fn contours(
+    field: &[f32],
+    w: usize,
+    h: usize,
+    level: f32,
+    tent: Option<(f64, f64)>,
+) -> Vec<Vec<Point>> {
     // Padded accessor: one ring of outside cells around the image.
     let at = |x: isize, y: isize| -> f32 {
         if x < 0 || y < 0 || x >= w as isize || y >= h as isize {
@@ -34,7 +71,32 @@ pub fn iso_contours(field: &[f32], w: usize, h: usize, level: f32) -> Vec<Vec<Po
                 [x as f64, y as f64 + 1.0],
             )
         };
-        let t = if a.is_finite() && b.is_finite() && (b - a).abs() > 1e-9 {
+        let t = if let (Some((pitch, hw)), true) = (tent, a.is_finite() && b.is_finite()) {
+            // Distance along the edge from the first sample, in grid steps.
+            let (fa, fb) = (f64::from(a), f64::from(b));
+            let mixed = |f: f64| f > 0.01 && f < 0.99;
+            let mut est = Vec::with_capacity(2);
+            if fa > fb {
+                if mixed(fa) {
+                    est.push(inverse_ramp(fa, hw) / pitch);
+                }
+                if mixed(fb) {
+                    est.push(1.0 + inverse_ramp(fb, hw) / pitch);
+                }
+            } else {
+                if mixed(fa) {
+                    est.push(-inverse_ramp(fa, hw) / pitch);
+                }
+                if mixed(fb) {
+                    est.push(1.0 - inverse_ramp(fb, hw) / pitch);
+                }
+            }
+            if est.is_empty() {
+                0.5
+            } else {
+                (est.iter().sum::<f64>() / est.len() as f64).clamp(0.0, 1.0)
+            }
+        } else if a.is_finite() && b.is_finite() && (b - a).abs() > 1e-9 {
             f64::from((level - a) / (b - a)).clamp(0.0, 1.0)
         } else if a.is_finite() {
             // Toward the outside border: put the crossing half way.
@@ -179,6 +241,110 @@ pub fn simplify_ring(ring: &[Point], tol: f64) -> Vec<Point> {
     dp(&second, tol, &mut out);
     first.clear();
     if out.len() < 3 { ring.to_vec() } else { out }
+}
+
+fn dp_indices(points: &[Point], lo: usize, hi: usize, tol: f64, out: &mut Vec<usize>) {
+    if hi <= lo + 1 {
+        return;
+    }
+    let (a, b) = (points[lo], points[hi]);
+    let (mut worst, mut at) = (0.0, lo);
+    for (i, &p) in points.iter().enumerate().take(hi).skip(lo + 1) {
+        let d = line_dist(p, a, b);
+        if d > worst {
+            worst = d;
+            at = i;
+        }
+    }
+    if worst > tol {
+        dp_indices(points, lo, at, tol, out);
+        out.push(at);
+        dp_indices(points, at, hi, tol, out);
+    }
+}
+
+/// Total-least-squares line through points: (centroid, unit direction).
+fn fit_line(points: &[Point]) -> (Point, Point) {
+    let n = points.len().max(1) as f64;
+    let c = [
+        points.iter().map(|p| p[0]).sum::<f64>() / n,
+        points.iter().map(|p| p[1]).sum::<f64>() / n,
+    ];
+    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
+    for p in points {
+        let d = [p[0] - c[0], p[1] - c[1]];
+        sxx += d[0] * d[0];
+        sxy += d[0] * d[1];
+        syy += d[1] * d[1];
+    }
+    let angle = 0.5 * (2.0 * sxy).atan2(sxx - syy);
+    (c, [angle.cos(), angle.sin()])
+}
+
+/// A staircase-free polygon from a fine contour: Douglas–Peucker at `tol` picks the
+/// corners, then every edge is replaced by the least-squares line through the contour points
+/// it stands for and the corners become the intersections of neighbouring lines.
+///
+/// Why: a contour of a 96-px frame zigzags along slanted edges (pure pixels leave the edge
+/// anywhere in a 5-px gap); plain simplification keeps the zigzag's extremes, the line fit
+/// averages them out.
+pub fn regularize_ring(ring: &[Point], tol: f64) -> Vec<Point> {
+    let n = ring.len();
+    if n < 6 {
+        return ring.to_vec();
+    }
+    // Start at the vertex farthest from the first one so that it is a corner.
+    let start = (1..n)
+        .max_by(|&i, &j| {
+            let di = (ring[i][0] - ring[0][0]).hypot(ring[i][1] - ring[0][1]);
+            let dj = (ring[j][0] - ring[0][0]).hypot(ring[j][1] - ring[0][1]);
+            di.total_cmp(&dj)
+        })
+        .unwrap_or(0);
+    let pts: Vec<Point> = (0..=n).map(|k| ring[(start + k) % n]).collect();
+    let far = (1..n)
+        .max_by(|&i, &j| {
+            let di = (pts[i][0] - pts[0][0]).hypot(pts[i][1] - pts[0][1]);
+            let dj = (pts[j][0] - pts[0][0]).hypot(pts[j][1] - pts[0][1]);
+            di.total_cmp(&dj)
+        })
+        .unwrap_or(n / 2);
+    let mut idx = vec![0];
+    dp_indices(&pts, 0, far, tol, &mut idx);
+    idx.push(far);
+    dp_indices(&pts, far, n, tol, &mut idx);
+    let m = idx.len();
+    if m < 3 {
+        return simplify_ring(ring, tol);
+    }
+    let lines: Vec<(Point, Point)> = (0..m)
+        .map(|k| {
+            let (a, b) = (idx[k], if k + 1 < m { idx[k + 1] } else { n });
+            fit_line(&pts[a..=b])
+        })
+        .collect();
+    let mut out = Vec::with_capacity(m);
+    for k in 0..m {
+        let corner = pts[idx[k]];
+        let (p1, d1) = lines[(k + m - 1) % m];
+        let (p2, d2) = lines[k];
+        let det = d1[0] * d2[1] - d1[1] * d2[0];
+        let v = if det.abs() > 0.15 {
+            let t = ((p2[0] - p1[0]) * d2[1] - (p2[1] - p1[1]) * d2[0]) / det;
+            let x = [p1[0] + t * d1[0], p1[1] + t * d1[1]];
+            if (x[0] - corner[0]).hypot(x[1] - corner[1]) < 3.0 * tol {
+                x
+            } else {
+                corner
+            }
+        } else {
+            // Nearly collinear neighbours: the corner projected onto the mean line.
+            let t = (corner[0] - p2[0]) * d2[0] + (corner[1] - p2[1]) * d2[1];
+            [p2[0] + t * d2[0], p2[1] + t * d2[1]]
+        };
+        out.push(v);
+    }
+    out
 }
 
 /// Whether `p` lies inside `ring` (even-odd).

@@ -264,28 +264,47 @@ impl Perception {
     /// The evidence stays in the body frame of the first recovery; `gauge` maps it to the
     /// current one (re-anchoring moves the current frame, never the evidence).
     fn gather_shape_evidence(&mut self, pose: [f64; 3], camera: &Camera, template: &ShapeTemplate) {
-        let Some(ev) = self.evidence.as_mut() else { return };
+        let Some(ev) = self.evidence.as_mut() else {
+            return;
+        };
         let painted = [
             pose[0] + palette::BLOCK_DRAW_SHIFT_PX[0],
             pose[1] + palette::BLOCK_DRAW_SHIFT_PX[1],
             pose[2],
         ];
         let in_evidence_frame = template::compose(painted, self.gauge);
-        ev.add(&self.seg, camera, &self.xs, &self.ys, in_evidence_frame, template.radius_px, &self.excused);
+        ev.add(
+            &self.seg,
+            camera,
+            &self.xs,
+            &self.ys,
+            in_evidence_frame,
+            template.radius_px,
+            &self.excused,
+        );
         if !shape_recovery::REBUILD_AT_FRAMES.contains(&ev.frames) {
             return;
         }
-        let Ok((ext, holes)) = ev.rebuild(template, self.gauge) else { return };
+        let Ok((ext, holes)) = ev.rebuild(template, self.gauge) else {
+            return;
+        };
         let to_current = |r: &[Point]| -> Vec<Point> {
             r.iter().map(|&v| fit::to_world(self.gauge, v)).collect()
         };
-        let (mut ext, mut holes) = (to_current(&ext), holes.iter().map(|h| to_current(h)).collect::<Vec<_>>());
-        let Ok(mut t) = ShapeTemplate::new(ext.clone(), holes.clone(), &[]) else { return };
+        let (mut ext, mut holes) = (
+            to_current(&ext),
+            holes.iter().map(|h| to_current(h)).collect::<Vec<_>>(),
+        );
+        let Ok(mut t) = ShapeTemplate::new(ext.clone(), holes.clone(), &[]) else {
+            return;
+        };
         let goal = self.spec.as_ref().map_or(DEFAULT_GOAL, |s| s.goal);
         if let Some(delta) =
             shape_recovery::reanchor(&self.seg, camera, &self.xs, &self.ys, &t, goal)
         {
-            let moved = |r: &[Point]| -> Vec<Point> { r.iter().map(|&v| fit::to_world(delta, v)).collect() };
+            let moved = |r: &[Point]| -> Vec<Point> {
+                r.iter().map(|&v| fit::to_world(delta, v)).collect()
+            };
             ext = moved(&ext);
             holes = holes.iter().map(|h| moved(h)).collect();
             if let Ok(t2) = ShapeTemplate::new(ext, holes, &[]) {

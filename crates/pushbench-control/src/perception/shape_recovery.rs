@@ -20,7 +20,10 @@ use pushbench_sim::geometry::{Point, signed_area};
 use pushbench_sim::spec::ShapeSpec;
 
 use super::calibrate::{Camera, to_body};
-use super::contour::{iso_contours, merge_convex, nest, positive, simplify_ring, triangulate};
+use super::contour::{
+    fraction_contours, iso_contours, merge_convex, nest, positive, regularize_ring, simplify_ring,
+    triangulate,
+};
 use super::fit::{Appearance, FitProblem, to_world};
 use super::goal::goal_occluders;
 use super::palette::{BLOCK_DRAW_SHIFT_PX, BLOCK_REACH_PX};
@@ -30,6 +33,11 @@ use crate::ControlError;
 
 /// Simplification tolerance of the recovered outline, px (the letters were simplified at 2).
 pub const RECOVERY_SIMPLIFY_PX: f64 = 0.75;
+/// Corner-picking tolerance of the first frame's outline regularisation, px: above the
+/// staircase a 96-px contour leaves along slanted edges.
+pub const REGULARIZE_PX: f64 = 3.0;
+/// The same for outlines rebuilt from many frames (their staircase is averaged out).
+pub const REGULARIZE_EVIDENCE_PX: f64 = 1.5;
 /// Simplification tolerance of the polygon handed to a controller, px (the letters' own).
 pub const SPEC_SIMPLIFY_PX: f64 = 2.0;
 /// Grid step of the eroded outline's contouring, px.
@@ -75,7 +83,9 @@ impl RecoveredShape {
 
 /// Image-space rings of a fraction image, converted to world px.
 fn world_rings(field: &[f32], seg: &Segmentation, camera: &Camera) -> Vec<Vec<Point>> {
-    iso_contours(field, seg.width, seg.height, 0.5)
+    let pitch = camera.world_px_per_pixel();
+    let tent = if pitch > 1.0 { 1.0 } else { 0.5 * pitch };
+    fraction_contours(field, seg.width, seg.height, pitch, tent)
         .into_iter()
         .map(|r| {
             r.into_iter()
@@ -130,7 +140,12 @@ pub fn recover(
     let (ext, holes) = nest(eroded, 50.0)
         .ok_or_else(|| ControlError::Perception("shape recovery: the block is too thin".into()))?;
     // Provisional body frame: the outline's area centroid, world axes.
-    let provisional = ShapeTemplate::new(fine(ext), holes.into_iter().map(fine).collect(), &[])?;
+    let straight = |r: Vec<Point>| positive(regularize_ring(&r, REGULARIZE_PX));
+    let provisional = ShapeTemplate::new(
+        straight(ext),
+        holes.into_iter().map(straight).collect(),
+        &[],
+    )?;
     let c = provisional.centroid_px;
     let shift =
         |r: &[Point]| -> Vec<Point> { r.iter().map(|p| [p[0] - c[0], p[1] - c[1]]).collect() };
@@ -341,7 +356,7 @@ impl ShapeEvidence {
             .collect();
         let (ext, holes) = nest(rings, 50.0)
             .ok_or_else(|| ControlError::Perception("shape evidence: too thin".into()))?;
-        let simple = |r: Vec<Point>| positive(simplify_ring(&r, RECOVERY_SIMPLIFY_PX));
+        let simple = |r: Vec<Point>| positive(regularize_ring(&r, REGULARIZE_EVIDENCE_PX));
         let exterior = simple(ext);
         let holes: Vec<Vec<Point>> = holes
             .into_iter()

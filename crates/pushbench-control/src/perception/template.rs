@@ -341,7 +341,11 @@ pub fn turn_about_centroid(pose: [f64; 3], c: Point, delta_rad: f64) -> [f64; 3]
 /// The rigid motion `a ∘ b` (first `b`, then `a`) of two poses `[x px, y px, θ rad]`.
 pub fn compose(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     let (s, c) = a[2].sin_cos();
-    [a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], a[2] + b[2]]
+    [
+        a[0] + c * b[0] - s * b[1],
+        a[1] + s * b[0] + c * b[1],
+        a[2] + b[2],
+    ]
 }
 
 /// The inverse rigid motion of a pose.
