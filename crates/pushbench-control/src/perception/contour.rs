@@ -22,8 +22,8 @@ fn inverse_ramp(p: f64, h: f64) -> f64 {
 }
 
 /// Iso-0.5 contours of a painted-fraction image sampled every `pitch_px` world px, with
-/// crossings placed as the resize made them: a mixed pixel (fraction strictly between 0 and
-/// 1) has its edge within the resize's tent (half width `ramp_px`) of its sample point, at
+/// crossings placed as the resize made them: a mixed pixel (a fraction strictly inside the
+/// unit interval) has its edge within the resize's tent (half width `ramp_px`) of its sample point, at
 /// the offset its fraction says; between two pure pixels the edge is anywhere in the gap and
 /// goes half way. Linear interpolation over the 5-px gap of a 96-px frame would misplace
 /// every edge that a mixed pixel pins down.
