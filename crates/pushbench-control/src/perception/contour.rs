@@ -382,6 +382,51 @@ pub fn nest(rings: Vec<Vec<Point>>, min_area: f64) -> Option<(Vec<Point>, Vec<Ve
     Some((exterior, holes))
 }
 
+/// Every outer ring (not inside another) with the rings directly inside it as holes, for
+/// regions in several pieces (a goal cut into fragments by the block lying on it).
+pub fn nest_all(rings: Vec<Vec<Point>>, min_area: f64) -> Vec<(Vec<Point>, Vec<Vec<Point>>)> {
+    let rings: Vec<(f64, Vec<Point>)> = rings
+        .into_iter()
+        .map(|r| (signed_area(&r).abs(), r))
+        .filter(|(a, _)| *a >= min_area)
+        .collect();
+    // Depth = how many other rings contain this one: even = outer, odd = hole.
+    let depth: Vec<usize> = rings
+        .iter()
+        .enumerate()
+        .map(|(i, (_, r))| {
+            rings
+                .iter()
+                .enumerate()
+                .filter(|(j, (a, o))| *j != i && *a > rings[i].0 && ring_contains(o, r[0]))
+                .count()
+        })
+        .collect();
+    let mut out: Vec<(Vec<Point>, Vec<Vec<Point>>)> = Vec::new();
+    let mut outer_idx = Vec::new();
+    for (i, (_, r)) in rings.iter().enumerate() {
+        if depth[i] % 2 == 0 {
+            outer_idx.push(i);
+            out.push((r.clone(), Vec::new()));
+        }
+    }
+    for (i, (_, r)) in rings.iter().enumerate() {
+        if depth[i] % 2 == 1 {
+            // The smallest outer ring containing it.
+            if let Some(k) = outer_idx
+                .iter()
+                .enumerate()
+                .filter(|(_, o)| ring_contains(&rings[**o].1, r[0]))
+                .min_by(|a, b| rings[*a.1].0.total_cmp(&rings[*b.1].0))
+                .map(|(k, _)| k)
+            {
+                out[k].1.push(r.clone());
+            }
+        }
+    }
+    out
+}
+
 /// `ring` with the orientation of positive signed area.
 pub fn positive(mut ring: Vec<Point>) -> Vec<Point> {
     if signed_area(&ring) < 0.0 {

@@ -19,14 +19,17 @@ use std::sync::Arc;
 use pushbench_sim::geometry::{Point, signed_area};
 use pushbench_sim::spec::ShapeSpec;
 
+use super::calibrate::wall_distance;
 use super::calibrate::{Camera, to_body};
 use super::contour::{
-    fraction_contours, iso_contours, merge_convex, nest, positive, regularize_ring, simplify_ring,
-    triangulate,
+    fraction_contours, iso_contours, merge_convex, nest, nest_all, positive, regularize_ring,
+    simplify_ring, triangulate,
 };
 use super::fit::{Appearance, FitProblem, to_world};
 use super::goal::goal_occluders;
-use super::palette::{BLOCK_DRAW_SHIFT_PX, BLOCK_REACH_PX};
+use super::palette::{
+    BLOCK_DRAW_SHIFT_PX, BLOCK_REACH_PX, GOAL_DRAW_SHIFT_PX, GOAL_REACH_PX, WALL_REACH_PX,
+};
 use super::segment::Segmentation;
 use super::template::ShapeTemplate;
 use crate::ControlError;
@@ -81,8 +84,14 @@ impl RecoveredShape {
     }
 }
 
-/// Image-space rings of a fraction image, converted to world px.
-fn world_rings(field: &[f32], seg: &Segmentation, camera: &Camera) -> Vec<Vec<Point>> {
+/// Image-space rings of a fraction image, converted to world px with the rasteriser's
+/// `shift` undone.
+fn world_rings(
+    field: &[f32],
+    seg: &Segmentation,
+    camera: &Camera,
+    shift: [f64; 2],
+) -> Vec<Vec<Point>> {
     let pitch = camera.world_px_per_pixel();
     let tent = if pitch > 1.0 { 1.0 } else { 0.5 * pitch };
     fraction_contours(field, seg.width, seg.height, pitch, tent)
@@ -91,7 +100,7 @@ fn world_rings(field: &[f32], seg: &Segmentation, camera: &Camera) -> Vec<Vec<Po
             r.into_iter()
                 .map(|u| {
                     let w = camera.to_world(u);
-                    [w[0] - BLOCK_DRAW_SHIFT_PX[0], w[1] - BLOCK_DRAW_SHIFT_PX[1]]
+                    [w[0] - shift[0], w[1] - shift[1]]
                 })
                 .collect()
         })
@@ -109,7 +118,7 @@ pub fn recover(
 ) -> Result<RecoveredShape, ControlError> {
     let pitch = camera.world_px_per_pixel();
     // 1. The painted block region, eroded by the outline's reach.
-    let rings = world_rings(&seg.block, seg, camera);
+    let rings = world_rings(&seg.block, seg, camera, BLOCK_DRAW_SHIFT_PX);
     let (ext, holes) = nest(rings, 4.0 * pitch * pitch)
         .ok_or_else(|| ControlError::Perception("shape recovery: no block visible".into()))?;
     let fine = |r: Vec<Point>| positive(simplify_ring(&r, 0.2));
@@ -174,26 +183,104 @@ pub fn recover(
         .ok_or_else(|| {
             ControlError::Perception("shape recovery: the goal region could not be matched".into())
         })?;
-    // 3. Into the body frame: body = goal⁻¹(registration(provisional)).
-    let to_true = |p: Point| to_body(goal, to_world(best.pose, p));
-    let map = |r: &[Point]| -> Vec<Point> {
-        positive(simplify_ring(
-            &r.iter().map(|&p| to_true(p)).collect::<Vec<_>>(),
-            RECOVERY_SIMPLIFY_PX,
-        ))
-    };
-    let exterior = map(&prov.exterior);
-    let holes: Vec<Vec<Point>> = prov
-        .holes
-        .iter()
-        .map(|h| map(h))
-        .filter(|h| signed_area(h).abs() > 20.0)
-        .collect();
-    let template = Arc::new(ShapeTemplate::new(exterior, holes, &[])?);
     // The block's first pose: provisional frame at c with angle 0, seen from the body frame.
     // world = c + body_prov, body_prov = registration⁻¹(goal(body)).
     let origin = to_body(best.pose, to_world(goal, [0.0, 0.0]));
     let first_pose = [origin[0] + c[0], origin[1] + c[1], goal[2] - best.pose[2]];
+    // 3. Fuse both views on a body-frame grid: the block view through that pose and the goal
+    //    view through the spec's goal pose, each only where nothing hid it (the pusher may
+    //    sit on the block, a wall may cut it, the block may lie on the goal).
+    // The visible green may come in fragments: one template per fragment, the union's
+    // distance is the smallest.
+    let goal_view: Vec<ShapeTemplate> = nest_all(
+        world_rings(&seg.goal, seg, camera, GOAL_DRAW_SHIFT_PX),
+        2.0 * pitch * pitch,
+    )
+    .into_iter()
+    .filter_map(|(e, h)| ShapeTemplate::new(fine(e), h.into_iter().map(fine).collect(), &[]).ok())
+    .collect();
+    let goal_sd =
+        |w: Point| -> Option<f64> { goal_view.iter().map(|t| t.sd(w)).min_by(f64::total_cmp) };
+    let pusher = pusher_disc(seg, xs, ys);
+    let hidden_goal = |w: Point| -> bool {
+        let u = camera.to_image(w);
+        let (cx, cy) = (u[0].round() as isize, u[1].round() as isize);
+        for dy in -1..=1 {
+            for dx in -1..=1 {
+                let (x, y) = (cx + dx, cy + dy);
+                if x < 0 || y < 0 || x >= seg.width as isize || y >= seg.height as isize {
+                    return true;
+                }
+                if excused[y as usize * seg.width + x as usize] {
+                    return true;
+                }
+            }
+        }
+        false
+    };
+    let hidden_block = |w: Point| -> bool {
+        let u = camera.to_image(w);
+        let outside = u[0] < 0.0
+            || u[1] < 0.0
+            || u[0] > (seg.width - 1) as f64
+            || u[1] > (seg.height - 1) as f64;
+        let near_pusher = pusher.is_some_and(|(c, r)| (w[0] - c[0]).hypot(w[1] - c[1]) < r + 4.0);
+        outside || near_pusher || wall_distance(w) < WALL_REACH_PX + 3.0
+    };
+    let to_true = |p: Point| to_body(goal, to_world(best.pose, p));
+    let mapped: Vec<Point> = prov.exterior.iter().map(|&p| to_true(p)).collect();
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for v in &mapped {
+        lo = [lo[0].min(v[0]), lo[1].min(v[1])];
+        hi = [hi[0].max(v[0]), hi[1].max(v[1])];
+    }
+    let m = 8.0;
+    let (bx, by) = (lo[0] - m, lo[1] - m);
+    let gw = ((hi[0] - lo[0] + 2.0 * m) / RECOVERY_GRID_PX).ceil() as usize + 1;
+    let gh = ((hi[1] - lo[1] + 2.0 * m) / RECOVERY_GRID_PX).ceil() as usize + 1;
+    let cell = |k: usize| {
+        [
+            bx + (k % gw) as f64 * RECOVERY_GRID_PX,
+            by + (k / gw) as f64 * RECOVERY_GRID_PX,
+        ]
+    };
+    let fused: Vec<f32> = (0..gw * gh)
+        .map(|k| {
+            let b = cell(k);
+            let wb = to_world(first_pose, b);
+            let from_block = painted.sd(wb) + BLOCK_REACH_PX;
+            let wg = to_world(goal, b);
+            let from_goal = if hidden_goal(wg) {
+                None
+            } else {
+                goal_sd(wg).map(|d| d + GOAL_REACH_PX)
+            };
+            let sd = match (hidden_block(wb), from_goal) {
+                (false, Some(g)) => 0.5 * (from_block + g),
+                (true, Some(g)) => g,
+                (_, None) => from_block,
+            };
+            (-sd) as f32
+        })
+        .collect();
+    let rings: Vec<Vec<Point>> = iso_contours(&fused, gw, gh, 0.0)
+        .into_iter()
+        .map(|r| {
+            r.into_iter()
+                .map(|g| [bx + g[0] * RECOVERY_GRID_PX, by + g[1] * RECOVERY_GRID_PX])
+                .collect()
+        })
+        .collect();
+    let (ext, holes) = nest(rings, 50.0).ok_or_else(|| {
+        ControlError::Perception("shape recovery: the fused outline vanished".into())
+    })?;
+    let exterior = straight(ext);
+    let holes: Vec<Vec<Point>> = holes
+        .into_iter()
+        .map(straight)
+        .filter(|h| signed_area(h).abs() > 20.0)
+        .collect();
+    let template = Arc::new(ShapeTemplate::new(exterior, holes, &[])?);
     Ok(RecoveredShape {
         template,
         pusher_radius_px: pusher_radius(seg, pitch),
@@ -201,6 +288,25 @@ pub fn recover(
         first_pose,
         rebuilds: 0,
     })
+}
+
+/// The pusher's painted disc, roughly: centroid of its fraction and radius from its area.
+fn pusher_disc(seg: &Segmentation, xs: &[f64], ys: &[f64]) -> Option<(Point, f64)> {
+    let (mut sx, mut sy, mut sw) = (0.0f64, 0.0f64, 0.0f64);
+    for (i, &p) in seg.pusher.iter().enumerate() {
+        if p > 0.02 {
+            let w = f64::from(p);
+            sx += w * xs[i % seg.width];
+            sy += w * ys[i / seg.width];
+            sw += w;
+        }
+    }
+    if sw < 1.0 {
+        return None;
+    }
+    let pitch = (xs.get(1).copied().unwrap_or(1.0) - xs[0]).abs().max(1e-9);
+    let r = (sw * pitch * pitch / std::f64::consts::PI).sqrt();
+    Some(([sx / sw, sy / sw], r))
 }
 
 /// The pusher's radius from the area of its painted disc (when it is whole), px.
