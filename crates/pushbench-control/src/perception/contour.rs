@@ -405,13 +405,13 @@ pub fn nest_all(rings: Vec<Vec<Point>>, min_area: f64) -> Vec<(Vec<Point>, Vec<V
     let mut out: Vec<(Vec<Point>, Vec<Vec<Point>>)> = Vec::new();
     let mut outer_idx = Vec::new();
     for (i, (_, r)) in rings.iter().enumerate() {
-        if depth[i] % 2 == 0 {
+        if depth[i].is_multiple_of(2) {
             outer_idx.push(i);
             out.push((r.clone(), Vec::new()));
         }
     }
     for (i, (_, r)) in rings.iter().enumerate() {
-        if depth[i] % 2 == 1 {
+        if !depth[i].is_multiple_of(2) {
             // The smallest outer ring containing it.
             if let Some(k) = outer_idx
                 .iter()
