@@ -1,7 +1,8 @@
 //! Perception accuracy and latency against ground truth on generated frames.
 //!
-//! `cargo run --release -p pushbench-control --example perception_report -- [SIZE] [SEEDS] [STEPS] [TASKS] [VIS]`
-//! (defaults: 96 px, 8 seeds, 60 steps, all tasks `T,A..Z`, full visibility).
+//! `cargo run --release -p pushbench-control --example perception_report -- [SIZE] [SEEDS] [STEPS] [TASKS] [VIS] [NEAR_PX]`
+//! (defaults: 96 px, 8 seeds, 60 steps, all tasks `T,A..Z` (or `all`), full visibility; with
+//! `NEAR_PX` shapes within that many px of a rotational symmetry are compared modulo it).
 use pushbench_control::perception::{AccuracyConfig, accuracy_report};
 use pushbench_sim::env::Task;
 use pushbench_sim::spec::Visibility;
@@ -23,6 +24,9 @@ fn main() {
     }
     if let Some(v) = args.get(5) {
         cfg.visibility = Visibility::parse(v).unwrap_or(Visibility::Full);
+    }
+    if let Some(px) = args.get(6).and_then(|s| s.parse().ok()) {
+        cfg.near_symmetry_px = px;
     }
     match accuracy_report(&cfg) {
         Ok(r) => print!("{}", r.markdown()),

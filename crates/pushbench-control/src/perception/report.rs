@@ -34,6 +34,9 @@ pub struct AccuracyConfig {
     pub visibility: Visibility,
     /// Use randomized goals.
     pub random_goal: bool,
+    /// Also compare modulo a rotation the shape is within this many px of (0: only true
+    /// symmetries; `blind` always uses at least [`BLIND_NEAR_SYMMETRY_PX`]).
+    pub near_symmetry_px: f64,
     /// Time each frame (the fastest of [`TIMING_REPEATS`] runs on copies); off, the report's
     /// latencies are single runs and the measurement is 3× faster.
     pub timing: bool,
@@ -55,6 +58,7 @@ impl AccuracyConfig {
             size_px,
             visibility: Visibility::Full,
             random_goal: false,
+            near_symmetry_px: 0.0,
             timing: true,
         }
     }
@@ -507,7 +511,12 @@ pub fn accuracy_report(cfg: &AccuracyConfig) -> Result<AccuracyReport, ControlEr
         let full = TaskSpec::new(&config, env.goal(), Visibility::Full).map_err(err)?;
         let truth_template = ShapeTemplate::from_spec(&full)?;
         let near = truth_template.symmetry.nearest;
-        let order = if cfg.visibility == Visibility::Blind && near.1 < BLIND_NEAR_SYMMETRY_PX {
+        let near_px = if cfg.visibility == Visibility::Blind {
+            cfg.near_symmetry_px.max(BLIND_NEAR_SYMMETRY_PX)
+        } else {
+            cfg.near_symmetry_px
+        };
+        let order = if near.1 < near_px {
             near.0.max(truth_template.symmetry.order)
         } else {
             truth_template.symmetry.order
