@@ -5,8 +5,45 @@ use pushbench_sim::geometry::{Point, signed_area};
 
 /// Closed iso-contours of `field` (row-major, `w × h`, pixel centres at integer coordinates)
 /// at `level`, in image coordinates. The field is treated as below `level` outside the image,
-/// so every contour closes. Saddles are resolved by the cell's mean.
+/// so every contour closes. Saddles are resolved by the cell's mean. Crossings are placed by
+/// linear interpolation.
 pub fn iso_contours(field: &[f32], w: usize, h: usize, level: f32) -> Vec<Vec<Point>> {
+    contours(field, w, h, level, None)
+}
+
+/// Inverse of the tent-kernel CDF of half width `h` (see [`super::palette::ramp`]).
+fn inverse_ramp(p: f64, h: f64) -> f64 {
+    let p = p.clamp(0.0, 1.0);
+    if p <= 0.5 {
+        -h + h * (2.0 * p).sqrt()
+    } else {
+        h - h * (2.0 * (1.0 - p)).sqrt()
+    }
+}
+
+/// Iso-0.5 contours of a painted-fraction image sampled every `pitch_px` world px, with
+/// crossings placed as the resize made them: a mixed pixel (a fraction strictly inside the
+/// unit interval) has its edge within the resize's tent (half width `ramp_px`) of its sample point, at
+/// the offset its fraction says; between two pure pixels the edge is anywhere in the gap and
+/// goes half way. Linear interpolation over the 5-px gap of a 96-px frame would misplace
+/// every edge that a mixed pixel pins down.
+pub fn fraction_contours(
+    field: &[f32],
+    w: usize,
+    h: usize,
+    pitch_px: f64,
+    ramp_px: f64,
+) -> Vec<Vec<Point>> {
+    contours(field, w, h, 0.5, Some((pitch_px, ramp_px)))
+}
+
+fn contours(
+    field: &[f32],
+    w: usize,
+    h: usize,
+    level: f32,
+    tent: Option<(f64, f64)>,
+) -> Vec<Vec<Point>> {
     // Padded accessor: one ring of outside cells around the image.
     let at = |x: isize, y: isize| -> f32 {
         if x < 0 || y < 0 || x >= w as isize || y >= h as isize {
@@ -34,7 +71,32 @@ pub fn iso_contours(field: &[f32], w: usize, h: usize, level: f32) -> Vec<Vec<Po
                 [x as f64, y as f64 + 1.0],
             )
         };
-        let t = if a.is_finite() && b.is_finite() && (b - a).abs() > 1e-9 {
+        let t = if let (Some((pitch, hw)), true) = (tent, a.is_finite() && b.is_finite()) {
+            // Distance along the edge from the first sample, in grid steps.
+            let (fa, fb) = (f64::from(a), f64::from(b));
+            let mixed = |f: f64| f > 0.01 && f < 0.99;
+            let mut est = Vec::with_capacity(2);
+            if fa > fb {
+                if mixed(fa) {
+                    est.push(inverse_ramp(fa, hw) / pitch);
+                }
+                if mixed(fb) {
+                    est.push(1.0 + inverse_ramp(fb, hw) / pitch);
+                }
+            } else {
+                if mixed(fa) {
+                    est.push(-inverse_ramp(fa, hw) / pitch);
+                }
+                if mixed(fb) {
+                    est.push(1.0 - inverse_ramp(fb, hw) / pitch);
+                }
+            }
+            if est.is_empty() {
+                0.5
+            } else {
+                (est.iter().sum::<f64>() / est.len() as f64).clamp(0.0, 1.0)
+            }
+        } else if a.is_finite() && b.is_finite() && (b - a).abs() > 1e-9 {
             f64::from((level - a) / (b - a)).clamp(0.0, 1.0)
         } else if a.is_finite() {
             // Toward the outside border: put the crossing half way.
@@ -181,6 +243,110 @@ pub fn simplify_ring(ring: &[Point], tol: f64) -> Vec<Point> {
     if out.len() < 3 { ring.to_vec() } else { out }
 }
 
+fn dp_indices(points: &[Point], lo: usize, hi: usize, tol: f64, out: &mut Vec<usize>) {
+    if hi <= lo + 1 {
+        return;
+    }
+    let (a, b) = (points[lo], points[hi]);
+    let (mut worst, mut at) = (0.0, lo);
+    for (i, &p) in points.iter().enumerate().take(hi).skip(lo + 1) {
+        let d = line_dist(p, a, b);
+        if d > worst {
+            worst = d;
+            at = i;
+        }
+    }
+    if worst > tol {
+        dp_indices(points, lo, at, tol, out);
+        out.push(at);
+        dp_indices(points, at, hi, tol, out);
+    }
+}
+
+/// Total-least-squares line through points: (centroid, unit direction).
+fn fit_line(points: &[Point]) -> (Point, Point) {
+    let n = points.len().max(1) as f64;
+    let c = [
+        points.iter().map(|p| p[0]).sum::<f64>() / n,
+        points.iter().map(|p| p[1]).sum::<f64>() / n,
+    ];
+    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
+    for p in points {
+        let d = [p[0] - c[0], p[1] - c[1]];
+        sxx += d[0] * d[0];
+        sxy += d[0] * d[1];
+        syy += d[1] * d[1];
+    }
+    let angle = 0.5 * (2.0 * sxy).atan2(sxx - syy);
+    (c, [angle.cos(), angle.sin()])
+}
+
+/// A staircase-free polygon from a fine contour: Douglas–Peucker at `tol` picks the
+/// corners, then every edge is replaced by the least-squares line through the contour points
+/// it stands for and the corners become the intersections of neighbouring lines.
+///
+/// Why: a contour of a 96-px frame zigzags along slanted edges (pure pixels leave the edge
+/// anywhere in a 5-px gap); plain simplification keeps the zigzag's extremes, the line fit
+/// averages them out.
+pub fn regularize_ring(ring: &[Point], tol: f64) -> Vec<Point> {
+    let n = ring.len();
+    if n < 6 {
+        return ring.to_vec();
+    }
+    // Start at the vertex farthest from the first one so that it is a corner.
+    let start = (1..n)
+        .max_by(|&i, &j| {
+            let di = (ring[i][0] - ring[0][0]).hypot(ring[i][1] - ring[0][1]);
+            let dj = (ring[j][0] - ring[0][0]).hypot(ring[j][1] - ring[0][1]);
+            di.total_cmp(&dj)
+        })
+        .unwrap_or(0);
+    let pts: Vec<Point> = (0..=n).map(|k| ring[(start + k) % n]).collect();
+    let far = (1..n)
+        .max_by(|&i, &j| {
+            let di = (pts[i][0] - pts[0][0]).hypot(pts[i][1] - pts[0][1]);
+            let dj = (pts[j][0] - pts[0][0]).hypot(pts[j][1] - pts[0][1]);
+            di.total_cmp(&dj)
+        })
+        .unwrap_or(n / 2);
+    let mut idx = vec![0];
+    dp_indices(&pts, 0, far, tol, &mut idx);
+    idx.push(far);
+    dp_indices(&pts, far, n, tol, &mut idx);
+    let m = idx.len();
+    if m < 3 {
+        return simplify_ring(ring, tol);
+    }
+    let lines: Vec<(Point, Point)> = (0..m)
+        .map(|k| {
+            let (a, b) = (idx[k], if k + 1 < m { idx[k + 1] } else { n });
+            fit_line(&pts[a..=b])
+        })
+        .collect();
+    let mut out = Vec::with_capacity(m);
+    for k in 0..m {
+        let corner = pts[idx[k]];
+        let (p1, d1) = lines[(k + m - 1) % m];
+        let (p2, d2) = lines[k];
+        let det = d1[0] * d2[1] - d1[1] * d2[0];
+        let v = if det.abs() > 0.15 {
+            let t = ((p2[0] - p1[0]) * d2[1] - (p2[1] - p1[1]) * d2[0]) / det;
+            let x = [p1[0] + t * d1[0], p1[1] + t * d1[1]];
+            if (x[0] - corner[0]).hypot(x[1] - corner[1]) < 3.0 * tol {
+                x
+            } else {
+                corner
+            }
+        } else {
+            // Nearly collinear neighbours: the corner projected onto the mean line.
+            let t = (corner[0] - p2[0]) * d2[0] + (corner[1] - p2[1]) * d2[1];
+            [p2[0] + t * d2[0], p2[1] + t * d2[1]]
+        };
+        out.push(v);
+    }
+    out
+}
+
 /// Whether `p` lies inside `ring` (even-odd).
 pub fn ring_contains(ring: &[Point], p: Point) -> bool {
     let mut inside = false;
@@ -214,6 +380,51 @@ pub fn nest(rings: Vec<Vec<Point>>, min_area: f64) -> Option<(Vec<Point>, Vec<Ve
         .map(|(_, r)| r)
         .collect();
     Some((exterior, holes))
+}
+
+/// Every outer ring (not inside another) with the rings directly inside it as holes, for
+/// regions in several pieces (a goal cut into fragments by the block lying on it).
+pub fn nest_all(rings: Vec<Vec<Point>>, min_area: f64) -> Vec<(Vec<Point>, Vec<Vec<Point>>)> {
+    let rings: Vec<(f64, Vec<Point>)> = rings
+        .into_iter()
+        .map(|r| (signed_area(&r).abs(), r))
+        .filter(|(a, _)| *a >= min_area)
+        .collect();
+    // Depth = how many other rings contain this one: even = outer, odd = hole.
+    let depth: Vec<usize> = rings
+        .iter()
+        .enumerate()
+        .map(|(i, (_, r))| {
+            rings
+                .iter()
+                .enumerate()
+                .filter(|(j, (a, o))| *j != i && *a > rings[i].0 && ring_contains(o, r[0]))
+                .count()
+        })
+        .collect();
+    let mut out: Vec<(Vec<Point>, Vec<Vec<Point>>)> = Vec::new();
+    let mut outer_idx = Vec::new();
+    for (i, (_, r)) in rings.iter().enumerate() {
+        if depth[i].is_multiple_of(2) {
+            outer_idx.push(i);
+            out.push((r.clone(), Vec::new()));
+        }
+    }
+    for (i, (_, r)) in rings.iter().enumerate() {
+        if !depth[i].is_multiple_of(2) {
+            // The smallest outer ring containing it.
+            if let Some(k) = outer_idx
+                .iter()
+                .enumerate()
+                .filter(|(_, o)| ring_contains(&rings[**o].1, r[0]))
+                .min_by(|a, b| rings[*a.1].0.total_cmp(&rings[*b.1].0))
+                .map(|(k, _)| k)
+            {
+                out[k].1.push(r.clone());
+            }
+        }
+    }
+    out
 }
 
 /// `ring` with the orientation of positive signed area.
@@ -338,6 +549,55 @@ pub fn triangulate(exterior: &[Point], holes: &[Vec<Point>]) -> Vec<Vec<Point>> 
     tris
 }
 
+fn is_convex(poly: &[Point]) -> bool {
+    let n = poly.len();
+    (0..n).all(|i| cross(poly[i], poly[(i + 1) % n], poly[(i + 2) % n]) >= -1e-9)
+}
+
+/// Hertel–Mehlhorn: merges neighbouring convex pieces (counter-clockwise in the positive
+/// orientation, sharing an edge) while their union stays convex, so a triangulation becomes
+/// a few convex pieces (the T's two boxes rather than a dozen triangles).
+pub fn merge_convex(mut pieces: Vec<Vec<Point>>) -> Vec<Vec<Point>> {
+    loop {
+        let mut merged = false;
+        'outer: for i in 0..pieces.len() {
+            for j in i + 1..pieces.len() {
+                if let Some(u) = union_if_convex(&pieces[i], &pieces[j]) {
+                    pieces[i] = u;
+                    pieces.swap_remove(j);
+                    merged = true;
+                    break 'outer;
+                }
+            }
+        }
+        if !merged {
+            return pieces;
+        }
+    }
+}
+
+fn union_if_convex(a: &[Point], b: &[Point]) -> Option<Vec<Point>> {
+    let (na, nb) = (a.len(), b.len());
+    for i in 0..na {
+        let (p, q) = (a[i], a[(i + 1) % na]);
+        for j in 0..nb {
+            // The shared edge runs the other way round in the neighbour.
+            if b[j] == q && b[(j + 1) % nb] == p {
+                let mut u = Vec::with_capacity(na + nb - 2);
+                for k in 0..na {
+                    u.push(a[(i + 1 + k) % na]);
+                }
+                // a from q round to p, then b after p round to before q.
+                for k in 2..nb {
+                    u.push(b[(j + k) % nb]);
+                }
+                return is_convex(&u).then_some(u);
+            }
+        }
+    }
+    None
+}
+
 fn segments_cross(a: Point, b: Point, c: Point, d: Point) -> bool {
     let d1 = cross(c, d, a);
     let d2 = cross(c, d, b);
@@ -378,6 +638,25 @@ mod tests {
         let tris = triangulate(&ext, std::slice::from_ref(&hole));
         let area: f64 = tris.iter().map(|t| signed_area(t).abs()).sum();
         assert!((area - 84.0).abs() < 1e-6, "{area}");
+    }
+
+    #[test]
+    fn merges_a_triangulated_tee_into_boxes() {
+        let tee = vec![
+            [-60.0, 0.0],
+            [60.0, 0.0],
+            [60.0, 30.0],
+            [15.0, 30.0],
+            [15.0, 120.0],
+            [-15.0, 120.0],
+            [-15.0, 30.0],
+            [-60.0, 30.0],
+        ];
+        let tris = triangulate(&tee, &[]);
+        let pieces = merge_convex(tris);
+        let area: f64 = pieces.iter().map(|t| signed_area(t).abs()).sum();
+        assert!((area - 6300.0).abs() < 1e-6, "{area}");
+        assert!(pieces.len() <= 3, "{} pieces", pieces.len());
     }
 
     #[test]
