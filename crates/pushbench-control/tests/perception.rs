@@ -73,6 +73,34 @@ fn accuracy_at_512() {
     check_errors(&report, 1.0, 0.5, 3.0, 2.0);
 }
 
+/// The near-symmetric shapes (the O within 1.7 px of its half turn, the Z within 3.4 px) over
+/// many episodes: no frame in the wrong basin, the p99 within the target. Before the basin
+/// check, O seeds 4, 22 and 37 started (and stayed for a dozen frames) half a turn off.
+#[test]
+fn near_symmetric_shapes_are_not_flipped() {
+    let mut cfg = AccuracyConfig::all_tasks(96, 48, 16);
+    cfg.tasks = vec![Task::Alphabet('O'), Task::Alphabet('Z')];
+    cfg.timing = false;
+    let report = accuracy_report(&cfg).unwrap();
+    println!("{}", report.markdown());
+    for r in &report.rows {
+        assert_eq!(r.symmetry_order, 1, "{}", r.name);
+        assert!(
+            r.all.max_deg < 10.0,
+            "{}: a frame {:.1}° off",
+            r.name,
+            r.all.max_deg
+        );
+        assert!(
+            r.all.median_deg <= 0.5 && r.all.p99_deg <= 2.0,
+            "{}: median {:.2}°, p99 {:.2}°",
+            r.name,
+            r.all.median_deg,
+            r.all.p99_deg
+        );
+    }
+}
+
 fn spec_for(task: Task, visibility: Visibility) -> (Env, TaskSpec) {
     spec_at(task, visibility, 0)
 }

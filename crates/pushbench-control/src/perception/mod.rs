@@ -16,12 +16,14 @@
 // Small fixed-size matrices and pixel windows are clearer indexed than zipped.
 #![allow(clippy::needless_range_loop)]
 
+pub mod basin;
 pub mod calibrate;
 pub mod contour;
 pub mod fit;
 pub mod goal;
 pub mod palette;
 pub mod pusher;
+pub mod render_check;
 pub mod report;
 pub mod segment;
 pub mod shape_recovery;
@@ -36,14 +38,16 @@ use pushbench_sim::render::Rgb8Image;
 use pushbench_sim::spec::{ShapeSpec, TaskSpec};
 
 use crate::ControlError;
+use basin::BasinCheck;
 use calibrate::{Calibration, Camera, arena_colour, calibrate, wall_distance};
 use fit::{Appearance, FINE_RAMP_PX, Fit, FitProblem, coarse_to_fine, warm_schedule};
 use goal::{GoalEstimate, estimate_goal};
 use palette::{Rgb, WALL_REACH_PX};
 use pusher::{PusherEstimate, drawn_radii};
+use render_check::{RenderCheck, RenderProblem};
 use segment::Segmentation;
 use shape_recovery::{RecoveredShape, ShapeEvidence};
-use template::{ShapeTemplate, angle_diff};
+use template::{ShapeTemplate, angle_diff, turn_about_centroid};
 use track::Tracker;
 
 pub use report::{AccuracyConfig, AccuracyReport, accuracy_report};
@@ -94,6 +98,8 @@ pub struct Perception {
     evidence: Option<ShapeEvidence>,
     gauge: [f64; 3],
     tracker: Tracker,
+    basin: BasinCheck,
+    render_check: RenderCheck,
     frames: usize,
 }
 
@@ -117,6 +123,7 @@ impl Perception {
         self.calibration = None;
         self.goal = None;
         self.tracker = Tracker::new();
+        self.basin = BasinCheck::default();
         self.frames = 0;
         self.wall_zone.clear();
         Ok(())
@@ -235,6 +242,7 @@ impl Perception {
         )?;
         self.goal = Some(goal);
         self.calibration = Some(cal);
+        self.basin = BasinCheck::for_template(&template);
         self.paint_background(&template);
         if self.recovered.is_some() {
             self.evidence = Some(ShapeEvidence::new(&template));
@@ -319,6 +327,7 @@ impl Perception {
             r.template = t.clone();
             r.rebuilds += 1;
         }
+        self.basin.turn_rad = BasinCheck::for_template(&t).turn_rad;
         self.template = Some(t.clone());
         self.paint_background(&t);
     }
@@ -326,6 +335,7 @@ impl Perception {
     fn fit_frame(&mut self) -> Result<Estimate, ControlError> {
         let cal = self.calibration.as_ref().ok_or(ControlError::NotReset)?;
         let camera = cal.camera;
+        let nominal = cal.nominal;
         let template = self
             .template
             .clone()
@@ -396,19 +406,51 @@ impl Perception {
         if let Some(prev) = self.tracker.block() {
             pose[2] = prev[2] + angle_diff(pose[2], prev[2]);
         }
+        // A near-symmetric shape: weigh the rival basin (see `basin`).
+        let mut rms = fit.rms;
+        if rms < TRACK_RMS_LIMIT && self.basin.wants(pose, &template) {
+            let rival = problem.refine(self.basin.rival(pose, &template), &warm_schedule(pitch));
+            let triggered = self.basin.add(pose, rms, rival.rms);
+            if triggered || self.frames == 1 {
+                let exact = match spec_shape_for_render(self.spec.as_ref(), nominal) {
+                    Some((shape, goal)) if self.recovered.is_none() => {
+                        let rp = RenderProblem {
+                            seg: &self.seg,
+                            camera: &camera,
+                            shape,
+                            radius_px: template.radius_px,
+                            goal: *goal,
+                            excused: &self.excused,
+                        };
+                        let (wins, _, _) =
+                            render_check::rival_wins(&mut self.render_check, &rp, pose, rival.pose);
+                        Some(wins)
+                    }
+                    _ => None,
+                };
+                let switch = exact.unwrap_or(triggered) && rival.rms.is_finite();
+                self.basin.settle(switch);
+                if switch {
+                    let (c, turn) = (template.centroid_px, self.basin.turn_rad);
+                    self.tracker.regauge(|p| turn_about_centroid(p, c, turn));
+                    pose = rival.pose;
+                    rms = rival.rms;
+                }
+            }
+        }
         let agent = pusher
             .map(|p| p.position_px)
             .or_else(|| self.tracker.predict_pusher())
             .ok_or_else(|| ControlError::Perception("no pusher visible".into()))?;
         let gap = template.sd(calibrate::to_body(pose, agent)) - self.pusher_radius_px;
         self.tracker.update(agent, pose, gap < 3.0);
-        if fit.rms < TRACK_RMS_LIMIT {
+        if rms < TRACK_RMS_LIMIT {
             self.gather_shape_evidence(pose, &camera, &template);
         }
         Ok(Estimate {
             state: state_of(agent, pose),
             block_pose: pose,
-            block_rms: fit.rms,
+            block_rms: rms,
             searched,
             coasted: false,
             pusher,
@@ -475,6 +517,18 @@ fn pick_basin(cands: &[Fit], prior: Option<[f64; 3]>, template: &ShapeTemplate) 
         d(a).total_cmp(&d(b))
     })
     .copied()
+}
+
+/// The spec's shape and goal when a hypothesis can be re-rendered exactly: a letter block
+/// seen through this world's nominal camera.
+fn spec_shape_for_render(
+    spec: Option<&TaskSpec>,
+    nominal_camera: bool,
+) -> Option<(&ShapeSpec, &[f64; 3])> {
+    let spec = spec?;
+    let shape = spec.shape.as_ref()?;
+    (spec.task == "alphabet" && nominal_camera && !shape.pieces.is_empty())
+        .then_some((shape, &spec.goal))
 }
 
 /// The 5-value state of a pusher position and block pose (angle wrapped to [0, 2π)).
