@@ -7,6 +7,106 @@
 /// A point or vector in px.
 pub type Point = [f64; 2];
 
+// ---- 2-D vectors and rigid poses --------------------------------------------------------
+//
+// Small allocation-free helpers every controller and perception use many thousand times per
+// plan; one definition keeps their rounding identical. A pose `[x px, y px, θ rad]` maps a
+// body-frame point `v` to `p + R(θ)·v` (Chipmunk's sense: positive θ turns +x toward +y).
+
+/// `a + b`.
+#[inline]
+pub fn add(a: Point, b: Point) -> Point {
+    [a[0] + b[0], a[1] + b[1]]
+}
+
+/// `a − b`.
+#[inline]
+pub fn sub(a: Point, b: Point) -> Point {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+/// `k·a`.
+#[inline]
+pub fn scale(a: Point, k: f64) -> Point {
+    [a[0] * k, a[1] * k]
+}
+
+/// Dot product.
+#[inline]
+pub fn dot(a: Point, b: Point) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+/// z-component of the cross product `a × b` (positive: `b` is turned from `a` toward +y).
+#[inline]
+pub fn cross(a: Point, b: Point) -> f64 {
+    a[0] * b[1] - a[1] * b[0]
+}
+
+/// Euclidean length, px (plain `sqrt`: `hypot` is several times slower and px-sized values
+/// cannot overflow).
+#[inline]
+pub fn norm(a: Point) -> f64 {
+    (a[0] * a[0] + a[1] * a[1]).sqrt()
+}
+
+/// Distance between two points, px.
+#[inline]
+pub fn dist(a: Point, b: Point) -> f64 {
+    norm(sub(a, b))
+}
+
+/// `a / |a|` (the zero vector stays zero).
+#[inline]
+pub fn unit(a: Point) -> Point {
+    let n = norm(a);
+    if n > 0.0 {
+        scale(a, 1.0 / n)
+    } else {
+        [0.0, 0.0]
+    }
+}
+
+/// `a` turned by +90° (`(−a_y, a_x)`: the direction `ω × r` takes, the tangent of a normal).
+#[inline]
+pub fn perp(a: Point) -> Point {
+    [-a[1], a[0]]
+}
+
+/// `R(θ)·v`.
+#[inline]
+pub fn rotate(v: Point, theta_rad: f64) -> Point {
+    let (s, c) = theta_rad.sin_cos();
+    [c * v[0] - s * v[1], s * v[0] + c * v[1]]
+}
+
+/// World point of body-frame point `v` under `pose`: `p + R(θ)·v`, px.
+#[inline]
+pub fn to_world(pose: [f64; 3], v: Point) -> Point {
+    add([pose[0], pose[1]], rotate(v, pose[2]))
+}
+
+/// Body-frame point of world point `w` under `pose`: `R(−θ)·(w − p)`, px.
+#[inline]
+pub fn to_body(pose: [f64; 3], w: Point) -> Point {
+    rotate(sub(w, [pose[0], pose[1]]), -pose[2])
+}
+
+/// Angle wrapped to (−π, π], rad.
+#[inline]
+pub fn wrap_angle(a_rad: f64) -> f64 {
+    let two_pi = std::f64::consts::TAU;
+    let mut a = a_rad % two_pi;
+    if a > std::f64::consts::PI {
+        a -= two_pi;
+    } else if a <= -std::f64::consts::PI {
+        a += two_pi;
+    }
+    a
+}
+
+// ---- polygons ---------------------------------------------------------------------------
+
 /// Signed area (shoelace formula), px².
 pub fn signed_area(poly: &[Point]) -> f64 {
     let n = poly.len();
@@ -150,6 +250,24 @@ pub fn transform_point(pose: [f64; 3], v: Point) -> Point {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn world_body_round_trip_and_angle_wrap() {
+        let pose = [10.0, -3.0, 0.7];
+        let v = [4.0, 9.0];
+        let back = to_body(pose, to_world(pose, v));
+        assert!((back[0] - v[0]).abs() < 1e-12 && (back[1] - v[1]).abs() < 1e-12);
+        let w = to_world(pose, v);
+        let t = transform_point(pose, v);
+        assert!((w[0] - t[0]).abs() < 1e-12 && (w[1] - t[1]).abs() < 1e-12);
+        assert!((wrap_angle(7.0) - (7.0 - std::f64::consts::TAU)).abs() < 1e-12);
+        assert_eq!(wrap_angle(-std::f64::consts::PI), std::f64::consts::PI);
+        assert_eq!(unit([0.0, 0.0]), [0.0, 0.0]);
+        let u = unit([3.0, 4.0]);
+        assert!((u[0] - 0.6).abs() < 1e-15 && (u[1] - 0.8).abs() < 1e-15);
+        assert_eq!(cross([1.0, 0.0], perp([1.0, 0.0])), 1.0);
+        assert_eq!(dist([1.0, 1.0], [4.0, 5.0]), 5.0);
+    }
 
     #[test]
     fn square_area_centroid_moment() {

@@ -8,9 +8,10 @@ use anyhow::bail;
 use clap::{Args, Subcommand};
 use pushbench_sim::env::{Env, EnvConfig};
 
-use crate::figures::{letters::letters_sheet, png::write_png};
+use crate::figures::{letters::letters_sheet, write_png};
 use crate::rollout::read_actions;
 use crate::task_args::{TaskArgs, parse_state};
+use pushbench_sim::render::Rgb8Image;
 
 /// Arguments of `pushbench render`.
 #[derive(Debug, Args)]
@@ -70,7 +71,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         }
     }
     let marker = args.marker.unwrap_or(args.size == 680);
-    write_png(&args.out, &env.render(args.size, marker))
+    write_image(&args.out, &env.render(args.size, marker))
 }
 
 /// `pushbench figure ...`.
@@ -87,6 +88,11 @@ pub enum FigureCommand {
 /// Draws a figure.
 pub fn figure(cmd: &FigureCommand) -> anyhow::Result<()> {
     match cmd {
-        FigureCommand::Letters { out } => write_png(out, &letters_sheet()?),
+        FigureCommand::Letters { out } => write_image(out, &letters_sheet()?),
     }
+}
+
+/// Writes a frame or figure as PNG (atomically, see [`write_png`]).
+fn write_image(path: &std::path::Path, img: &Rgb8Image) -> anyhow::Result<()> {
+    write_png(path, img.width as u32, img.height as u32, &img.data)
 }

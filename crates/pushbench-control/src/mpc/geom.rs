@@ -3,87 +3,10 @@
 //! The planner needs signed distances and closest points between the pusher disc and the
 //! letter many thousand times per plan, so these are small allocation-free functions.
 
-/// A point or vector, px.
-pub type Point = [f64; 2];
-
-/// `a + b`.
-pub fn add(a: Point, b: Point) -> Point {
-    [a[0] + b[0], a[1] + b[1]]
-}
-
-/// `a − b`.
-pub fn sub(a: Point, b: Point) -> Point {
-    [a[0] - b[0], a[1] - b[1]]
-}
-
-/// `k·a`.
-pub fn scale(a: Point, k: f64) -> Point {
-    [a[0] * k, a[1] * k]
-}
-
-/// Dot product.
-pub fn dot(a: Point, b: Point) -> f64 {
-    a[0] * b[0] + a[1] * b[1]
-}
-
-/// z-component of the cross product (positive: `b` is turned from `a` toward +y).
-pub fn cross(a: Point, b: Point) -> f64 {
-    a[0] * b[1] - a[1] * b[0]
-}
-
-/// Euclidean length, px (plain `sqrt`: `hypot` is several times slower and the planner
-/// calls this millions of times; px-sized values cannot overflow).
-pub fn norm(a: Point) -> f64 {
-    (a[0] * a[0] + a[1] * a[1]).sqrt()
-}
-
-/// Distance between two points, px.
-pub fn dist(a: Point, b: Point) -> f64 {
-    norm(sub(a, b))
-}
-
-/// `a / |a|` (the zero vector stays zero).
-pub fn unit(a: Point) -> Point {
-    let n = norm(a);
-    if n > 0.0 {
-        scale(a, 1.0 / n)
-    } else {
-        [0.0, 0.0]
-    }
-}
-
-/// `v` rotated by `angle_rad` (the block's rotation: x toward y for positive angles).
-pub fn rotate(v: Point, angle_rad: f64) -> Point {
-    let (s, c) = angle_rad.sin_cos();
-    [c * v[0] - s * v[1], s * v[0] + c * v[1]]
-}
-
-/// `v` turned by +90° (x → y): the tangent of a normal.
-pub fn perp(v: Point) -> Point {
-    [-v[1], v[0]]
-}
-
-/// Wraps an angle to (−π, π], rad.
-pub fn wrap_angle(a: f64) -> f64 {
-    let two_pi = std::f64::consts::TAU;
-    let mut r = a % two_pi;
-    if r > std::f64::consts::PI {
-        r -= two_pi;
-    } else if r <= -std::f64::consts::PI {
-        r += two_pi;
-    }
-    r
-}
-
-/// World point of a body-frame point for an origin pose `[x px, y px, θ rad]`.
-pub fn to_world(pose: [f64; 3], v: Point) -> Point {
-    add([pose[0], pose[1]], rotate(v, pose[2]))
-}
-
-/// Body-frame point of a world point for an origin pose.
-pub fn to_body(pose: [f64; 3], p: Point) -> Point {
-    rotate(sub(p, [pose[0], pose[1]]), -pose[2])
-}
+pub use pushbench_sim::geometry::{
+    Point, add, cross, dist, dot, norm, perp, rotate, scale, sub, to_body, to_world, unit,
+    wrap_angle,
+};
 
 /// Closest point on segment `a`–`b` to `p` and its parameter in [0, 1].
 pub fn closest_on_segment(p: Point, a: Point, b: Point) -> (Point, f64) {

@@ -147,12 +147,7 @@ pub fn arena_colour(w: Point, goal: Option<(&ShapeTemplate, [f64; 3])>, h: f64) 
 }
 
 /// World point `w` in the body frame of `pose`.
-#[inline]
-pub fn to_body(pose: [f64; 3], w: Point) -> Point {
-    let (s, c) = pose[2].sin_cos();
-    let d = [w[0] - pose[0], w[1] - pose[1]];
-    [c * d[0] + s * d[1], -s * d[0] + c * d[1]]
-}
+pub use pushbench_sim::geometry::to_body;
 
 /// Calibrates the camera of an episode from its first frame.
 ///

@@ -9,8 +9,6 @@
 //! pixel. Pixels that may be hidden by something else (the pusher, a wall, a contact mark)
 //! are excused rather than explained.
 
-use pushbench_sim::geometry::Point;
-
 use super::calibrate::{Camera, to_body};
 use super::palette::{
     self, BLOCK_DRAW_SHIFT_PX, BLOCK_FILL, BLOCK_FILL_DEPTH_PX, BLOCK_OUTLINE, BLOCK_REACH_PX,
@@ -448,8 +446,4 @@ pub fn solve3(m: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
 }
 
 /// World point of a body point under `pose`.
-#[inline]
-pub fn to_world(pose: [f64; 3], b: Point) -> Point {
-    let (s, c) = pose[2].sin_cos();
-    [pose[0] + c * b[0] - s * b[1], pose[1] + s * b[0] + c * b[1]]
-}
+pub use pushbench_sim::geometry::transform_point as to_world;

@@ -8,7 +8,6 @@
 pub mod history_chart;
 pub mod letters;
 pub mod letters_chart;
-pub mod png;
 pub mod text;
 pub mod tiles;
 

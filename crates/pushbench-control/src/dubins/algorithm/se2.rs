@@ -4,46 +4,17 @@
 //! matrix); in the y-down screen frame a positive angle looks clockwise, but the algebra is the
 //! plain right-handed one, so "left" below means positive curvature in that algebra.
 
-use pushbench_sim::geometry::Point;
+pub use pushbench_sim::geometry::{Point, dot, norm, rotate, sub, to_body, to_world, wrap_angle};
 
 use super::limit_surface::Twist;
 
 /// A planar pose `[x px, y px, θ rad]`.
 pub type Pose = [f64; 3];
 
-/// Wraps an angle to (−π, π], rad.
-pub fn wrap_angle(a: f64) -> f64 {
-    let two_pi = std::f64::consts::TAU;
-    let mut w = a % two_pi;
-    if w > std::f64::consts::PI {
-        w -= two_pi;
-    } else if w <= -std::f64::consts::PI {
-        w += two_pi;
-    }
-    w
-}
-
 /// Wraps an angle to [0, 2π), rad.
 pub fn mod_two_pi(a: f64) -> f64 {
     let w = a.rem_euclid(std::f64::consts::TAU);
     if w >= std::f64::consts::TAU { 0.0 } else { w }
-}
-
-/// Rotates a vector by `angle_rad`.
-pub fn rotate(v: Point, angle_rad: f64) -> Point {
-    let (s, c) = angle_rad.sin_cos();
-    [c * v[0] - s * v[1], s * v[0] + c * v[1]]
-}
-
-/// A body-frame point of an object at `pose`, in world coordinates.
-pub fn to_world(pose: Pose, body: Point) -> Point {
-    let r = rotate(body, pose[2]);
-    [pose[0] + r[0], pose[1] + r[1]]
-}
-
-/// A world point in the body frame of an object at `pose`.
-pub fn to_body(pose: Pose, world: Point) -> Point {
-    rotate([world[0] - pose[0], world[1] - pose[1]], -pose[2])
 }
 
 /// Applies a constant body twist for unit time: the exact screw motion (rotation about the
@@ -78,22 +49,7 @@ pub fn body_twist_between(from: Pose, to: Pose) -> Twist {
     [(a * d[0] + b * d[1]) / det, (-b * d[0] + a * d[1]) / det, w]
 }
 
-/// Euclidean norm of a 2-vector.
-pub fn norm(v: Point) -> f64 {
-    v[0].hypot(v[1])
-}
-
-/// `a − b`.
-pub fn sub(a: Point, b: Point) -> Point {
-    [a[0] - b[0], a[1] - b[1]]
-}
-
 /// `a + k b`.
 pub fn add_scaled(a: Point, b: Point, k: f64) -> Point {
     [a[0] + k * b[0], a[1] + k * b[1]]
-}
-
-/// Dot product.
-pub fn dot(a: Point, b: Point) -> f64 {
-    a[0] * b[0] + a[1] * b[1]
 }
