@@ -63,3 +63,25 @@ fn blind_inner_controller_gets_a_shape_spec() {
     let r = inner.pusher_radius.unwrap();
     assert!((r - 15.0).abs() < 1.0, "pusher radius {r}");
 }
+
+/// Push-T seed 128 starts with the pusher across the T's stem, cutting the painted block in
+/// two: both pieces count (the first recovery used to keep the bar and a third of the stem,
+/// area 5,078 of 6,300 px², and the episode failed).
+#[test]
+fn a_block_cut_in_two_by_the_pusher_is_recovered_whole() {
+    let config = EnvConfig::benchmark(Task::PushT);
+    let mut env = Env::new(config.clone()).unwrap();
+    env.reset(Some(128));
+    let spec = TaskSpec::new(&config, env.goal(), Visibility::Blind).unwrap();
+    let mut c = wrap(Box::new(GreedyPositionController::new(0)));
+    c.reset(&spec).unwrap();
+    c.act(&Observation::Pixels(env.render(96, false))).unwrap();
+    let shape = c.inner_spec().unwrap().shape.unwrap();
+    let area = signed_area(&shape.exterior).abs();
+    assert!((area - 6300.0).abs() < 200.0, "area {area}");
+    let far = shape.exterior.iter().map(|v| v[1]).fold(f64::MIN, f64::max);
+    assert!(
+        (far - 120.0).abs() < 3.0,
+        "stem ends at y = {far} (truth 120)"
+    );
+}

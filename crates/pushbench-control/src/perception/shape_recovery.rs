@@ -118,11 +118,29 @@ pub fn recover(
 ) -> Result<RecoveredShape, ControlError> {
     let pitch = camera.world_px_per_pixel();
     // 1. The painted block region, eroded by the outline's reach.
+    // The pusher may cut the block in two (a disc across the T's stem): every piece counts
+    // for the outline; the largest alone gives the provisional shape that is registered.
     let rings = world_rings(&seg.block, seg, camera, BLOCK_DRAW_SHIFT_PX);
-    let (ext, holes) = nest(rings, 4.0 * pitch * pitch)
-        .ok_or_else(|| ControlError::Perception("shape recovery: no block visible".into()))?;
     let fine = |r: Vec<Point>| positive(simplify_ring(&r, 0.2));
-    let painted = ShapeTemplate::new(fine(ext), holes.into_iter().map(fine).collect(), &[])?;
+    let mut block_view: Vec<ShapeTemplate> = nest_all(rings, 4.0 * pitch * pitch)
+        .into_iter()
+        .filter_map(|(e, h)| {
+            ShapeTemplate::new(fine(e), h.into_iter().map(fine).collect(), &[]).ok()
+        })
+        .collect();
+    block_view.sort_by(|a, b| b.area_px2.total_cmp(&a.area_px2));
+    let Some(painted) = block_view.first() else {
+        return Err(ControlError::Perception(
+            "shape recovery: no block visible".into(),
+        ));
+    };
+    let block_sd = |w: Point| -> f64 {
+        block_view
+            .iter()
+            .map(|t| t.sd(w))
+            .min_by(f64::total_cmp)
+            .unwrap_or(f64::INFINITY)
+    };
     let [x0, y0, x1, y1] = painted.bbox_px;
     let (nx, ny) = (
         ((x1 - x0) / RECOVERY_GRID_PX).ceil() as usize + 3,
@@ -227,10 +245,17 @@ pub fn recover(
         let near_pusher = pusher.is_some_and(|(c, r)| (w[0] - c[0]).hypot(w[1] - c[1]) < r + 4.0);
         outside || near_pusher || wall_distance(w) < WALL_REACH_PX + 3.0
     };
-    let to_true = |p: Point| to_body(goal, to_world(best.pose, p));
-    let mapped: Vec<Point> = prov.exterior.iter().map(|&p| to_true(p)).collect();
+    // The grid covers what either view shows, in the body frame.
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for v in &mapped {
+    let seen = block_view
+        .iter()
+        .flat_map(|t| t.exterior.iter().map(|&w| to_body(first_pose, w)))
+        .chain(
+            goal_view
+                .iter()
+                .flat_map(|t| t.exterior.iter().map(|&w| to_body(goal, w))),
+        );
+    for v in seen {
         lo = [lo[0].min(v[0]), lo[1].min(v[1])];
         hi = [hi[0].max(v[0]), hi[1].max(v[1])];
     }
@@ -248,7 +273,7 @@ pub fn recover(
         .map(|k| {
             let b = cell(k);
             let wb = to_world(first_pose, b);
-            let from_block = painted.sd(wb) + BLOCK_REACH_PX;
+            let from_block = block_sd(wb) + BLOCK_REACH_PX;
             let wg = to_world(goal, b);
             let from_goal = if hidden_goal(wg) {
                 None
@@ -325,6 +350,9 @@ fn pusher_radius(seg: &Segmentation, pitch: f64) -> Option<f64> {
 
 /// Frames after which a blind episode rebuilds its shape from the accumulated evidence.
 pub const REBUILD_AT_FRAMES: [usize; 4] = [6, 16, 40, 100];
+/// How far beyond the first recovery the evidence grid reaches, px: a first outline that
+/// missed part of the block (hidden in the first frame) can still grow into it.
+pub const EVIDENCE_MARGIN_PX: f64 = 30.0;
 /// Cell of the body-frame evidence grid, px.
 pub const EVIDENCE_CELL_PX: f64 = 1.0;
 
@@ -349,7 +377,7 @@ pub struct ShapeEvidence {
 impl ShapeEvidence {
     /// An empty grid covering `template` with a margin.
     pub fn new(template: &ShapeTemplate) -> ShapeEvidence {
-        let m = 10.0;
+        let m = EVIDENCE_MARGIN_PX;
         let [x0, y0, x1, y1] = template.bbox_px;
         let nx = ((x1 - x0 + 2.0 * m) / EVIDENCE_CELL_PX).ceil() as usize + 1;
         let ny = ((y1 - y0 + 2.0 * m) / EVIDENCE_CELL_PX).ceil() as usize + 1;
@@ -376,7 +404,7 @@ impl ShapeEvidence {
         radius_px: f64,
         excused: &[bool],
     ) {
-        let r = radius_px + 12.0;
+        let r = radius_px + EVIDENCE_MARGIN_PX + 2.0;
         let Some((c0, r0, c1, r1)) = camera.pixel_box(
             [painted_pose[0] - r, painted_pose[1] - r],
             [painted_pose[0] + r, painted_pose[1] + r],
