@@ -5,8 +5,10 @@
 //!     cargo run --release -p pushbench-control --example vision_trace -- I 7 mpc blind 20
 //!
 //! Arguments: task (`T` or a letter), seed, controller, visibility, print every N steps.
-//! With `CONTACT_DEBUG=1` the contact controller also prints its decisions.
+//! With `CONTACT_DEBUG=1` the contact controller also prints its decisions, with
+//! `MPC_VERBOSE=1` the MPC its plans.
 
+use pushbench_control::mpc::{MpcConfig, MpcController};
 use pushbench_control::vision::VisionController;
 use pushbench_control::{Controller, ObsKind, Observation, registry};
 use pushbench_sim::env::{Env, EnvConfig, Task};
@@ -35,7 +37,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let spec = TaskSpec::new(&config, env.goal(), visibility)?;
     let truth = TaskSpec::new(&config, env.goal(), Visibility::Full)?;
     let truth_shape = truth.shape.as_ref().ok_or("no true shape")?;
-    let mut v = VisionController::new(registry::make(&controller, ObsKind::State)?);
+    let inner: Box<dyn Controller> =
+        if controller == "mpc" && std::env::var_os("MPC_VERBOSE").is_some() {
+            Box::new(MpcController::with_config(MpcConfig {
+                twin_candidates: 4,
+                verbose: true,
+                ..MpcConfig::default()
+            }))
+        } else {
+            registry::make(&controller, ObsKind::State)?
+        };
+    let mut v = VisionController::new(inner);
     v.reset(&spec)?;
     println!(
         "true shape: area {:.0} px², exterior {:?}",

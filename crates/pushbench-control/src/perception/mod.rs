@@ -406,29 +406,31 @@ impl Perception {
         if let Some(prev) = self.tracker.block() {
             pose[2] = prev[2] + angle_diff(pose[2], prev[2]);
         }
-        // A near-symmetric shape: weigh the rival basin (see `basin`).
+        // A near-symmetric shape: weigh the rival basin (see `basin`). Only where the exact
+        // likelihood can decide: the shape known (not recovered) and the camera nominal; a
+        // recovered shape is only as good as the frames it came from, so its near-twin basin
+        // is not a claim perception can settle (switching on the smooth model alone made a
+        // recovered I flip half a turn on alternate frames).
         let mut rms = fit.rms;
-        if rms < TRACK_RMS_LIMIT && self.basin.wants(pose, &template) {
+        let exact_shape =
+            spec_shape_for_render(self.spec.as_ref(), nominal).filter(|_| self.recovered.is_none());
+        if let Some((shape, goal)) = exact_shape
+            && rms < TRACK_RMS_LIMIT
+            && self.basin.wants(pose, &template)
+        {
             let rival = problem.refine(self.basin.rival(pose, &template), &warm_schedule(pitch));
             let triggered = self.basin.add(pose, rms, rival.rms);
-            if triggered || self.frames == 1 {
-                let exact = match spec_shape_for_render(self.spec.as_ref(), nominal) {
-                    Some((shape, goal)) if self.recovered.is_none() => {
-                        let rp = RenderProblem {
-                            seg: &self.seg,
-                            camera: &camera,
-                            shape,
-                            radius_px: template.radius_px,
-                            goal: *goal,
-                            excused: &self.excused,
-                        };
-                        let (wins, _, _) =
-                            render_check::rival_wins(&mut self.render_check, &rp, pose, rival.pose);
-                        Some(wins)
-                    }
-                    _ => None,
+            if (triggered || self.frames == 1) && rival.rms.is_finite() {
+                let rp = RenderProblem {
+                    seg: &self.seg,
+                    camera: &camera,
+                    shape,
+                    radius_px: template.radius_px,
+                    goal: *goal,
+                    excused: &self.excused,
                 };
-                let switch = exact.unwrap_or(triggered) && rival.rms.is_finite();
+                let (switch, _, _) =
+                    render_check::rival_wins(&mut self.render_check, &rp, pose, rival.pose);
                 self.basin.settle(switch);
                 if switch {
                     let (c, turn) = (template.centroid_px, self.basin.turn_rad);
