@@ -120,3 +120,32 @@ fn a_recovered_near_symmetric_shape_does_not_flip() {
     }
     assert!(success, "final coverage {:.3}", env.coverage());
 }
+
+/// `mpc` from blind frames where it used to stall: on W seed 7 and X seed 11 the perceived
+/// pusher jittered by ±1.2 px at the end of the approach path and never settled within the
+/// 1 px the approach waited for; the push never started.
+#[test]
+fn blind_mpc_starts_its_push_despite_pusher_jitter() {
+    use pushbench_control::{ObsKind, registry};
+    for (letter, seed) in [('W', 7), ('X', 11)] {
+        let config = EnvConfig::benchmark(Task::Alphabet(letter));
+        let mut env = Env::new(config.clone()).unwrap();
+        env.reset(Some(seed));
+        let spec = TaskSpec::new(&config, env.goal(), Visibility::Blind).unwrap();
+        let mut c = wrap(registry::make("mpc", ObsKind::State).unwrap());
+        c.reset(&spec).unwrap();
+        let mut success = false;
+        for _ in 0..200 {
+            let a = c.act(&Observation::Pixels(env.render(96, false))).unwrap();
+            if env.step(a).unwrap().terminated {
+                success = true;
+                break;
+            }
+        }
+        assert!(
+            success,
+            "{letter} seed {seed}: coverage {:.3}",
+            env.coverage()
+        );
+    }
+}

@@ -23,6 +23,9 @@ use crate::controller::{Action, ControlError, Controller, Observation};
 /// deterministic cap on planning time (a twin step costs 5–25 µs).
 pub const TWIN_STEP_BUDGET: u32 = 600;
 
+/// How close to the end of its approach path an overdue pusher may start its push, px.
+pub const APPROACH_SETTLED_PX: f64 = 3.0;
+
 /// Tunables of the controller.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct MpcConfig {
@@ -338,15 +341,21 @@ impl Episode {
                     steps,
                 } => {
                     let end = *follower.points.last().unwrap_or(&p);
-                    if follower.finished() && dist(p, end) < 1.0 {
+                    let expected_steps = follower.length_px() / follower.v_max_px.max(1.0);
+                    // At the contact: within 1 px, or within a few px once the path is
+                    // overdue (a perceived pusher position jitters by a pixel or so from
+                    // frame to frame and may never settle within 1 px).
+                    let arrived = dist(p, end) < 1.0
+                        || (dist(p, end) < APPROACH_SETTLED_PX
+                            && f64::from(steps) > expected_steps + 5.0);
+                    if follower.finished() && arrived {
                         self.phase = Phase::Push { push };
                         continue;
                     }
                     // The path is only valid for the pose it was planned for, and should
                     // take about its length over the speed: otherwise plan again.
                     let moved = self.block.pose_distance2(pose, planned_pose) > 1.0;
-                    let late =
-                        f64::from(steps) > follower.length_px() / follower.v_max_px.max(1.0) + 30.0;
+                    let late = f64::from(steps) > expected_steps + 30.0;
                     if moved || late {
                         self.phase = Phase::Plan;
                         continue;
