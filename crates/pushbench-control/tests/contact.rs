@@ -106,3 +106,69 @@ fn odd_input_is_an_error_not_a_panic() {
     bad.shape.as_mut().unwrap().exterior.truncate(2);
     assert!(ctrl.reset(&bad).is_err());
 }
+
+/// A controller told an outline 1.5 px larger than the block (as a perceived outline can
+/// be) holds the disc just short of the true face during a push: nothing moves. It must
+/// notice and choose again instead of waiting out the push's 200-step cap (without the
+/// check, seed 0 and seed 5 sit still for ~195 steps).
+#[test]
+fn an_outline_larger_than_the_block_does_not_stall_a_push() {
+    // The T's outline grown by 1.5 px (a negative inset).
+    let d = -1.5;
+    let shape = pushbench_sim::spec::ShapeSpec {
+        exterior: vec![
+            [-60.0 + d, d],
+            [60.0 - d, d],
+            [60.0 - d, 30.0 - d],
+            [15.0 - d, 30.0 - d],
+            [15.0 - d, 120.0 - d],
+            [-15.0 + d, 120.0 - d],
+            [-15.0 + d, 30.0 - d],
+            [-60.0 + d, 30.0 - d],
+        ],
+        holes: vec![],
+        pieces: vec![
+            vec![
+                [-60.0 + d, d],
+                [60.0 - d, d],
+                [60.0 - d, 30.0 - d],
+                [-60.0 + d, 30.0 - d],
+            ],
+            vec![
+                [-15.0 + d, 30.0 - d],
+                [15.0 - d, 30.0 - d],
+                [15.0 - d, 120.0 - d],
+                [-15.0 + d, 120.0 - d],
+            ],
+        ],
+    };
+    let mut solved = 0;
+    for seed in 0..10 {
+        let mut env = Env::new(EnvConfig::benchmark(Task::PushT)).unwrap();
+        let (mut obs, _) = env.reset(Some(seed));
+        let mut spec = TaskSpec::new(env.config(), env.goal(), Visibility::Shape).unwrap();
+        spec.shape = Some(shape.clone());
+        let mut ctrl = contact::new();
+        ctrl.reset(&spec).unwrap();
+        let mut still = 0;
+        let mut longest_still = 0;
+        loop {
+            let a = ctrl.act(&Observation::State(obs)).unwrap();
+            let st = env.step(a).unwrap();
+            let moved = (st.obs[0] - obs[0]).hypot(st.obs[1] - obs[1]) > 0.5
+                || (st.obs[2] - obs[2]).hypot(st.obs[3] - obs[3]) > 0.1;
+            still = if moved { 0 } else { still + 1 };
+            longest_still = longest_still.max(still);
+            obs = st.obs;
+            if st.terminated || st.truncated {
+                solved += usize::from(st.terminated);
+                break;
+            }
+        }
+        assert!(
+            longest_still < 40,
+            "seed {seed}: nothing moved for {longest_still} steps"
+        );
+    }
+    assert!(solved >= 9, "{solved}/10 solved");
+}

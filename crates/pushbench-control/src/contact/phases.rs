@@ -82,6 +82,11 @@ impl Default for PhaseConfig {
     }
 }
 
+/// Push steps without the block advancing along the path that end a push, steps.
+pub const PUSH_IDLE_STEPS: u32 = 15;
+/// Advance along the path per step that counts as progress, px.
+pub const PUSH_PROGRESS_PX: f64 = 0.2;
+
 /// The phase the controller is in.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Phase {
@@ -155,6 +160,8 @@ pub struct FollowPlan {
     pub staged: bool,
     /// The block parameters the path was planned with (a new estimate replans it).
     pub params: super::model::BlockParams,
+    /// Consecutive push steps in which the block did not advance along the path.
+    pub idle_steps: u32,
 }
 
 impl FollowPlan {
@@ -456,6 +463,7 @@ fn approach_step(
                 s_px: 0.0,
                 staged: true,
                 params: ctx.model.params,
+                idle_steps: 0,
             }
         });
         return Step::Goto(Phase::Push {
@@ -530,6 +538,16 @@ fn push_step(
             let on = p.path.sample(p.start, sp);
             let dev = norm(sub(on.p, car.p));
             let dpsi = wrap_angle(on.heading_rad - car.heading_rad).abs();
+            p.idle_steps = if sp > p.s_px + PUSH_PROGRESS_PX {
+                0
+            } else {
+                p.idle_steps + 1
+            };
+            if p.idle_steps > PUSH_IDLE_STEPS {
+                // The disc pushes and nothing moves: it is not where the model says (a
+                // perceived outline a pixel off leaves it short of the face). Choose again.
+                return Step::Goto(Phase::Plan);
+            }
             p.s_px = sp;
             // Identification moved the estimate enough to change the turning radii.
             let stale = (p.params.inertia_ratio_px2 / params.inertia_ratio_px2 - 1.0).abs() > 0.04
@@ -572,6 +590,7 @@ fn push_step(
             s_px: 0.0,
             staged: false,
             params: *params,
+            idle_steps: 0,
         });
     }
     let plan = plan.unwrap_or_else(|| unreachable!());
