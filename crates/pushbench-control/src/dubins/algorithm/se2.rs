@@ -4,9 +4,16 @@
 //! matrix); in the y-down screen frame a positive angle looks clockwise, but the algebra is the
 //! plain right-handed one, so "left" below means positive curvature in that algebra.
 
-pub use pushbench_sim::geometry::{Point, dot, norm, rotate, sub, to_body, to_world, wrap_angle};
+pub use pushbench_sim::geometry::{Point, dot, rotate, sub, to_body, to_world, wrap_angle};
 
 use super::limit_surface::Twist;
+
+/// Euclidean norm of a 2-vector, px, by `hypot` (not the shared `sqrt` form: the baseline's
+/// figures were measured with it, and a last-bit change moves its chaotic episodes; with the
+/// shared `norm` `dubins-refined` lost one of its 650 episodes).
+pub fn norm(v: Point) -> f64 {
+    v[0].hypot(v[1])
+}
 
 /// A planar pose `[x px, y px, θ rad]`.
 pub type Pose = [f64; 3];
