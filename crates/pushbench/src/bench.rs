@@ -6,11 +6,11 @@
 use std::time::Instant;
 
 use clap::Args;
-use pushbench_sim::env::{Env, EnvConfig};
+use pushbench_sim::env::Env;
 use pushbench_sim::rng::NumpyRng;
 use serde_json::json;
 
-use crate::task_args::TaskArgs;
+use crate::task_args::{TaskArgs, fixed_goal_env};
 
 /// Arguments of `pushbench bench`.
 #[derive(Debug, Args)]
@@ -57,16 +57,8 @@ fn time_steps(env: &mut Env, steps: u64, episode_steps: u64, pixels: usize) -> a
 
 /// Runs the benchmark and prints steps/s.
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
-    anyhow::ensure!(
-        args.steps > 0 && args.episode_steps > 0,
-        "--steps and --episode-steps must be positive"
-    );
-    let task = args.task.task()?;
-    let mut env = Env::new(EnvConfig {
-        task,
-        random_goal: false,
-        max_steps: None,
-    })?;
+    let mut env = fixed_goal_env(&args.task, args.steps, args.episode_steps)?;
+    let task = env.config().task;
     let state_rate = time_steps(&mut env, args.steps, args.episode_steps, 0)?;
     let pixel_steps = (args.steps / 10).max(1);
     let pixel_rate = if args.pixels > 0 {

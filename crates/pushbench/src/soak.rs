@@ -3,11 +3,11 @@
 //! squeeze it through; pushbench reproduces that and flags it).
 
 use clap::Args;
-use pushbench_sim::env::{Env, EnvConfig};
+use pushbench_sim::env::Env;
 use pushbench_sim::rng::NumpyRng;
 use serde_json::json;
 
-use crate::task_args::TaskArgs;
+use crate::task_args::{TaskArgs, fixed_goal_env};
 
 /// Arguments of `pushbench soak`.
 #[derive(Debug, Args)]
@@ -73,16 +73,7 @@ pub fn soak(
 
 /// Runs the soak and prints a JSON report; fails if anything was not finite.
 pub fn run(args: &SoakArgs) -> anyhow::Result<()> {
-    anyhow::ensure!(
-        args.steps > 0 && args.episode_steps > 0,
-        "--steps and --episode-steps must be positive"
-    );
-    let task = args.task.task()?;
-    let mut env = Env::new(EnvConfig {
-        task,
-        random_goal: false,
-        max_steps: None,
-    })?;
+    let mut env = fixed_goal_env(&args.task, args.steps, args.episode_steps)?;
     let r = soak(&mut env, args.steps, args.episode_steps, args.seed)?;
     println!(
         "{}",

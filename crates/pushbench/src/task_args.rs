@@ -2,7 +2,7 @@
 
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
-use pushbench_sim::env::Task;
+use pushbench_sim::env::{Env, EnvConfig, Task};
 
 /// `push-t` or `alphabet`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -35,6 +35,21 @@ impl TaskArgs {
             (TaskKind::Alphabet, Some(l)) => Ok(Task::Alphabet(parse_letter(l)?)),
         }
     }
+}
+
+/// The environment a run of `steps` steps in episodes of `episode_steps` uses (bench and
+/// soak): the selected task with its fixed goal and no step limit (the runs reset
+/// themselves). Errors on zero counts and bad task arguments.
+pub fn fixed_goal_env(task: &TaskArgs, steps: u64, episode_steps: u64) -> anyhow::Result<Env> {
+    anyhow::ensure!(
+        steps > 0 && episode_steps > 0,
+        "--steps and --episode-steps must be positive"
+    );
+    Ok(Env::new(EnvConfig {
+        task: task.task()?,
+        random_goal: false,
+        max_steps: None,
+    })?)
 }
 
 /// Parses one capital letter A–Z.
