@@ -15,6 +15,17 @@ fn check(report: &AccuracyReport, median_px: f64, median_deg: f64, p99_px: f64, 
         c * 4 >= report.overall.frames,
         "too few contact frames ({c})"
     );
+    // The frames with the pusher touching the block (where occlusion is worst) on their own.
+    for r in &report.rows {
+        let c = &r.contact;
+        assert!(
+            c.frames == 0 || (c.median_px <= median_px && c.median_deg <= median_deg),
+            "{}: in contact, median {:.2} px {:.2}°",
+            r.name,
+            c.median_px,
+            c.median_deg
+        );
+    }
 }
 
 fn check_errors(

@@ -641,16 +641,16 @@ impl AccuracyReport {
             self.visibility.name(),
             512.0 / self.size_px as f64
         );
-        s.push_str("| shape | sym | frames | contact | median px | p99 px | max px | median ° | p99 ° | max ° | contact p99 px | contact p99 ° | pusher median px | pusher p99 px | searches | failures |\n");
-        s.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+        s.push_str("| shape | sym | frames | contact | median px | p99 px | max px | median ° | p99 ° | max ° | contact median px | contact p99 px | contact median ° | contact p99 ° | pusher median px | pusher p99 px | searches | failures |\n");
+        s.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
         for r in &self.rows {
             let a = &r.all;
             let c = &r.contact;
             s.push_str(&format!(
-                "| {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {} | {} |\n",
+                "| {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {} | {} |\n",
                 r.name, r.symmetry_order, a.frames, c.frames, a.median_px, a.p99_px, a.max_px,
-                a.median_deg, a.p99_deg, a.max_deg, c.p99_px, c.p99_deg, a.pusher_median_px,
-                a.pusher_p99_px, r.searches, r.failures
+                a.median_deg, a.p99_deg, a.max_deg, c.median_px, c.p99_px, c.median_deg,
+                c.p99_deg, a.pusher_median_px, a.pusher_p99_px, r.searches, r.failures
             ));
         }
         if self.rows.iter().any(|r| r.shape.is_some()) {
