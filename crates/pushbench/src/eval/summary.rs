@@ -71,6 +71,10 @@ pub struct Summary {
     pub act_cpu_ms_p50: Option<f64>,
     /// 99th-percentile thread CPU time of `act` (one core, load-independent), ms.
     pub act_cpu_ms_p99: Option<f64>,
+    /// As `act_cpu_ms_p99` without each episode's first `act`, which carries one-time set-up
+    /// (a vision controller calibrates its camera and finds the goal there), ms.
+    #[serde(default)]
+    pub act_cpu_ms_p99_after_first: Option<f64>,
 }
 
 /// The ground-truth stats of an episode result.
@@ -107,6 +111,10 @@ impl Summary {
             .iter()
             .flat_map(|r| r.act_cpu_ms.iter().copied())
             .collect();
+        let mut act_cpu_later: Vec<f64> = results
+            .iter()
+            .flat_map(|r| r.act_cpu_ms.iter().skip(1).copied())
+            .collect();
         let sim_steps: u64 = results.iter().map(|r| u64::from(r.steps)).sum();
         Summary {
             episodes: m.episodes,
@@ -130,6 +138,7 @@ impl Summary {
             act_ms_p99: percentile(&mut act, 0.99),
             act_cpu_ms_p50: percentile(&mut act_cpu, 0.50),
             act_cpu_ms_p99: percentile(&mut act_cpu, 0.99),
+            act_cpu_ms_p99_after_first: percentile(&mut act_cpu_later, 0.99),
         }
     }
 

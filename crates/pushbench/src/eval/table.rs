@@ -131,14 +131,15 @@ pub fn render(s: &Summary) -> String {
     let _ = writeln!(
         out,
         "Wall time {:.2} s on {} jobs, {:.0} simulated steps/s; act latency p50 {}, p99 {}; \
-         act CPU time (one core) p50 {}, p99 {}",
+         act CPU time (one core) p50 {}, p99 {} ({} after each episode's first act)",
         s.wall_s,
         c.jobs,
         s.sim_steps_per_s,
         latency(s.act_ms_p50),
         latency(s.act_ms_p99),
         latency(s.act_cpu_ms_p50),
-        latency(s.act_cpu_ms_p99)
+        latency(s.act_cpu_ms_p99),
+        latency(s.act_cpu_ms_p99_after_first)
     );
     out
 }

@@ -70,6 +70,7 @@ pub fn deterministic(s: &serde_json::Value) -> serde_json::Value {
         "act_ms_p99",
         "act_cpu_ms_p50",
         "act_cpu_ms_p99",
+        "act_cpu_ms_p99_after_first",
     ] {
         obj.remove(k);
     }
