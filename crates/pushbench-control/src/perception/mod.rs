@@ -327,7 +327,6 @@ impl Perception {
             r.template = t.clone();
             r.rebuilds += 1;
         }
-        self.basin.turn_rad = BasinCheck::for_template(&t).turn_rad;
         self.template = Some(t.clone());
         self.paint_background(&t);
     }

@@ -121,25 +121,12 @@ pub fn recover(
     // The pusher may cut the block in two (a disc across the T's stem): every piece counts
     // for the outline; the largest alone gives the provisional shape that is registered.
     let rings = world_rings(&seg.block, seg, camera, BLOCK_DRAW_SHIFT_PX);
-    let fine = |r: Vec<Point>| positive(simplify_ring(&r, 0.2));
-    let mut block_view: Vec<ShapeTemplate> = nest_all(rings, 4.0 * pitch * pitch)
-        .into_iter()
-        .filter_map(|(e, h)| {
-            ShapeTemplate::new(fine(e), h.into_iter().map(fine).collect(), &[]).ok()
-        })
-        .collect();
+    let mut block_view = region_templates(rings, 4.0 * pitch * pitch);
     block_view.sort_by(|a, b| b.area_px2.total_cmp(&a.area_px2));
     let Some(painted) = block_view.first() else {
         return Err(ControlError::Perception(
             "shape recovery: no block visible".into(),
         ));
-    };
-    let block_sd = |w: Point| -> f64 {
-        block_view
-            .iter()
-            .map(|t| t.sd(w))
-            .min_by(f64::total_cmp)
-            .unwrap_or(f64::INFINITY)
     };
     let [x0, y0, x1, y1] = painted.bbox_px;
     let (nx, ny) = (
@@ -210,15 +197,10 @@ pub fn recover(
     //    sit on the block, a wall may cut it, the block may lie on the goal).
     // The visible green may come in fragments: one template per fragment, the union's
     // distance is the smallest.
-    let goal_view: Vec<ShapeTemplate> = nest_all(
+    let goal_view = region_templates(
         world_rings(&seg.goal, seg, camera, GOAL_DRAW_SHIFT_PX),
         2.0 * pitch * pitch,
-    )
-    .into_iter()
-    .filter_map(|(e, h)| ShapeTemplate::new(fine(e), h.into_iter().map(fine).collect(), &[]).ok())
-    .collect();
-    let goal_sd =
-        |w: Point| -> Option<f64> { goal_view.iter().map(|t| t.sd(w)).min_by(f64::total_cmp) };
+    );
     let pusher = pusher_disc(seg, xs, ys);
     let hidden_goal = |w: Point| -> bool {
         let u = camera.to_image(w);
@@ -273,12 +255,12 @@ pub fn recover(
         .map(|k| {
             let b = cell(k);
             let wb = to_world(first_pose, b);
-            let from_block = block_sd(wb) + BLOCK_REACH_PX;
+            let from_block = union_sd(&block_view, wb).unwrap_or(f64::INFINITY) + BLOCK_REACH_PX;
             let wg = to_world(goal, b);
             let from_goal = if hidden_goal(wg) {
                 None
             } else {
-                goal_sd(wg).map(|d| d + GOAL_REACH_PX)
+                union_sd(&goal_view, wg).map(|d| d + GOAL_REACH_PX)
             };
             let sd = match (hidden_block(wb), from_goal) {
                 (false, Some(g)) => 0.5 * (from_block + g),
@@ -313,6 +295,24 @@ pub fn recover(
         first_pose,
         rebuilds: 0,
     })
+}
+
+/// One template per region (outer ring and the holes in it) of a painted area that may come
+/// in pieces: a block the pusher cuts in two, a goal the block lies across. Rings are lightly
+/// simplified (0.2 px) first.
+fn region_templates(rings: Vec<Vec<Point>>, min_area_px2: f64) -> Vec<ShapeTemplate> {
+    let fine = |r: Vec<Point>| positive(simplify_ring(&r, 0.2));
+    nest_all(rings, min_area_px2)
+        .into_iter()
+        .filter_map(|(e, h)| {
+            ShapeTemplate::new(fine(e), h.into_iter().map(fine).collect(), &[]).ok()
+        })
+        .collect()
+}
+
+/// Signed distance to the union of `views` (the smallest of theirs), px; None without views.
+fn union_sd(views: &[ShapeTemplate], w: Point) -> Option<f64> {
+    views.iter().map(|t| t.sd(w)).min_by(f64::total_cmp)
 }
 
 /// The pusher's painted disc, roughly: centroid of its fraction and radius from its area.

@@ -14,6 +14,7 @@ use std::sync::{Arc, Mutex, OnceLock};
 use pushbench_sim::geometry::{Point, centroid, signed_area};
 use pushbench_sim::spec::TaskSpec;
 
+use super::contour::ring_contains;
 use crate::ControlError;
 
 /// Raster cell size, px: fine enough that bilinear lookups of the distance are exact to
@@ -373,23 +374,6 @@ fn area_centroid(exterior: &[Point], holes: &[Vec<Point>]) -> Point {
         a -= ah;
     }
     [sx / a, sy / a]
-}
-
-fn ring_contains(ring: &[Point], p: Point) -> bool {
-    let mut inside = false;
-    let n = ring.len();
-    let mut j = n - 1;
-    for i in 0..n {
-        let (a, b) = (ring[i], ring[j]);
-        if (a[1] > p[1]) != (b[1] > p[1]) {
-            let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
-            if p[0] < x {
-                inside = !inside;
-            }
-        }
-        j = i;
-    }
-    inside
 }
 
 /// Exact signed distance to a polygon with holes (slow; for checks and symmetry), px.
