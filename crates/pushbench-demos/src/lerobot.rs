@@ -25,6 +25,19 @@ pub const IMAGE_KEY: &str = "observation.image";
 /// Names of the 5-value state.
 pub const ENV_STATE_NAMES: [&str; 5] = ["agent_x", "agent_y", "block_x", "block_y", "block_angle"];
 
+/// Writes `meta/info.json` under `root`: `info` with the keys of `extra` (an object) merged
+/// in, pretty-printed (both LeRobot versions).
+pub fn write_info(root: &Path, mut info: Value, extra: Value) -> Result<(), DemosError> {
+    if let (Value::Object(m), Value::Object(e)) = (&mut info, extra) {
+        m.extend(e);
+    }
+    std::fs::write(
+        root.join("meta/info.json"),
+        serde_json::to_string_pretty(&info)?,
+    )?;
+    Ok(())
+}
+
 /// The `features` object of `info.json` (the video feature's `info` is filled in by
 /// [`video_feature_info`]). Order: image, state, [environment state], action, then the
 /// bookkeeping columns.

@@ -18,7 +18,8 @@ use serde_json::{Map, Value, json};
 use crate::DemosError;
 use crate::config::task_text;
 use crate::lerobot::{
-    FPS, IMAGE_KEY, Placement, StatsAccumulator, episode_stats, features, frame_batch, write_table,
+    FPS, IMAGE_KEY, Placement, StatsAccumulator, episode_stats, features, frame_batch, write_info,
+    write_table,
 };
 use crate::record::EpisodeRecord;
 use crate::video::{EncodedVideo, write_mp4};
@@ -122,7 +123,7 @@ impl LeRobotV21Writer {
             serde_json::to_string_pretty(&self.stats.to_json())?,
         )?;
         let n = self.n_episodes;
-        let mut info = json!({
+        let info = json!({
             "codebase_version": "v2.1",
             "robot_type": null,
             "total_episodes": n,
@@ -137,13 +138,6 @@ impl LeRobotV21Writer {
             "video_path": "videos/chunk-{episode_chunk:03d}/{video_key}/episode_{episode_index:06d}.mp4",
             "features": features(self.environment_state, false),
         });
-        if let (Value::Object(m), Value::Object(e)) = (&mut info, extra) {
-            m.extend(e);
-        }
-        std::fs::write(
-            self.root.join("meta/info.json"),
-            serde_json::to_string_pretty(&info)?,
-        )?;
-        Ok(())
+        write_info(&self.root, info, extra)
     }
 }

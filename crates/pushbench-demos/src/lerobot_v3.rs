@@ -25,7 +25,7 @@ use crate::DemosError;
 use crate::config::task_text;
 use crate::lerobot::{
     FPS, IMAGE_KEY, Placement, StatsAccumulator, episode_stats, features, frame_batch,
-    stats_column, write_table, writer_props,
+    stats_column, write_info, write_table, writer_props,
 };
 use crate::record::EpisodeRecord;
 use crate::stats::{FeatureStats, QUANTILES};
@@ -306,7 +306,7 @@ impl LeRobotV3Writer {
             self.root.join("meta/stats.json"),
             serde_json::to_string_pretty(&self.stats.to_json())?,
         )?;
-        let mut info = json!({
+        let info = json!({
             "codebase_version": "v3.0",
             "robot_type": null,
             "total_episodes": self.rows.len(),
@@ -321,13 +321,6 @@ impl LeRobotV3Writer {
             "video_path": "videos/{video_key}/chunk-{chunk_index:03d}/file-{file_index:03d}.mp4",
             "features": features(self.environment_state, true),
         });
-        if let (Value::Object(m), Value::Object(e)) = (&mut info, extra) {
-            m.extend(e);
-        }
-        std::fs::write(
-            self.root.join("meta/info.json"),
-            serde_json::to_string_pretty(&info)?,
-        )?;
-        Ok(())
+        write_info(&self.root, info, extra)
     }
 }
