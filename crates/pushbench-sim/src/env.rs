@@ -18,10 +18,7 @@ use crate::world::{PUSHER_RADIUS_PX, World};
 
 /// gym_pusht's goal pose `(256, 256, π/4)`: px, px, rad.
 pub const DEFAULT_GOAL: [f64; 3] = [256.0, 256.0, std::f64::consts::FRAC_PI_4];
-/// The arena, `[x_min, y_min, x_max, y_max]`, px.
-pub const ARENA: [f64; 4] = [0.0, 0.0, 512.0, 512.0];
-/// Inner faces of the walls (segments at 5 and 506 px with radius 2), px.
-pub const WALL_INNER: [f64; 2] = [7.0, 504.0];
+pub use pushbench_planar::constants::{ARENA, WALL_INNER};
 /// Largest accepted |action coordinate|, px: far beyond the arena, small enough that
 /// Chipmunk never sees a non-finite velocity (its debug build aborts on one).
 pub const ACTION_LIMIT_PX: f64 = 1.0e6;

@@ -7,7 +7,7 @@
 //! This crate knows nothing of controllers. Module map:
 //! - [`chipmunk`]: the only `unsafe` code: a small safe binding to Chipmunk 7.0.3.
 //! - [`rng`]: numpy's `SeedSequence` → `PCG64` → `Generator`, bit for bit.
-//! - [`geometry`]: polygon helpers (area, centroid, convex clipping, inertia).
+//! - [`geometry`]: re-export of `pushbench_planar::geometry`.
 //! - [`block`]: block geometry (gym_pusht's T, the alphabet letters) as plain data.
 //! - [`letters`]: DejaVu Sans capitals turned into block geometry.
 //! - [`coverage`]: exact footprint-overlap coverage.
@@ -22,7 +22,6 @@ pub mod chipmunk;
 pub mod coverage;
 pub mod env;
 pub mod error;
-pub mod geometry;
 pub mod letters;
 pub mod pushes;
 pub mod render;
@@ -31,3 +30,5 @@ pub mod spec;
 pub mod world;
 
 pub use error::SimError;
+/// The shared planar geometry (re-exported: the world's polygons are its plain data).
+pub use pushbench_planar::geometry;

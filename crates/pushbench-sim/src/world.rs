@@ -6,23 +6,9 @@ use crate::block::BlockGeometry;
 use crate::chipmunk::{BodyId, DebugDrawCall, ShapeId, Space};
 use crate::geometry::Point;
 
-/// Pusher disc radius, px.
-pub const PUSHER_RADIUS_PX: f64 = 15.0;
-/// PD gains of the pusher (gym_pusht's `k_p`, `k_v`): acceleration = kp·(target − p) + kv·(0 − v).
-pub const PD_GAINS: [f64; 2] = [100.0, 20.0];
-/// Physics substep, s.
-pub const DT_S: f64 = 0.01;
-/// Physics substeps per control step (control at 10 Hz).
-pub const SUBSTEPS: usize = 10;
-/// Wall segments (a, b), px, each of radius [`WALL_RADIUS_PX`], in gym_pusht's order.
-pub const WALLS: [([f64; 2], [f64; 2]); 4] = [
-    ([5.0, 506.0], [5.0, 5.0]),
-    ([5.0, 5.0], [506.0, 5.0]),
-    ([506.0, 5.0], [506.0, 506.0]),
-    ([5.0, 506.0], [506.0, 506.0]),
-];
-/// Wall segment radius, px.
-pub const WALL_RADIUS_PX: f64 = 2.0;
+pub use pushbench_planar::constants::{
+    DT_S, PD_GAINS, PUSHER_RADIUS_PX, SUBSTEPS, WALL_RADIUS_PX, WALLS,
+};
 
 /// pygame colour names used by gym_pusht, RGBA.
 pub mod colors {
