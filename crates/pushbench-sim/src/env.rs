@@ -12,9 +12,9 @@ use crate::coverage::{overlap_area, pieces_area};
 use crate::geometry::{Point, transform_point};
 use crate::letters;
 use crate::pushes::{PushCounter, surface_gap};
-use crate::render::{DrawOp, Renderer, Rgb8Image, light_color};
+use crate::render::{DrawOp, Layers, Renderer, Rgb8Image, light_color};
 use crate::rng::NumpyRng;
-use crate::world::{PUSHER_RADIUS_PX, World};
+use crate::world::{PUSHER_RADIUS_PX, WALLS, World};
 
 /// gym_pusht's goal pose `(256, 256, π/4)`: px, px, rad.
 pub const DEFAULT_GOAL: [f64; 3] = [256.0, 256.0, std::f64::consts::FRAC_PI_4];
@@ -609,13 +609,21 @@ impl Env {
     /// 96×96 pixel observation, or its 680×680 `render()`), with the red action cross of the
     /// last action when `action_marker` is set (gym_pusht's `render()` draws it).
     pub fn render(&mut self, size_px: usize, action_marker: bool) -> Rgb8Image {
-        let ops = self.draw_ops();
-        let action = if action_marker {
+        let marker = if action_marker {
             self.last_action
         } else {
             None
         };
-        self.renderer.frame(&ops, size_px, action).clone()
+        self.frame(size_px, marker).clone()
+    }
+
+    /// [`Env::render`] without the copy, with the action cross at `marker` (px) if given:
+    /// the frame lives in the environment's renderer until the next one. Consecutive
+    /// frames redraw only what moved (the goal and walls are drawn once per episode).
+    pub fn frame(&mut self, size_px: usize, marker: Option<Point>) -> &Rgb8Image {
+        let ops = self.draw_ops();
+        let layers = Layers::split(&ops, self.goal_pieces.len(), WALLS.len());
+        self.renderer.frame_layers(&layers, size_px, marker)
     }
 }
 

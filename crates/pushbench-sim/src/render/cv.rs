@@ -98,16 +98,64 @@ impl ResizePlan {
         self.src == (src_w, src_h) && self.dst == (dst_w, dst_h)
     }
 
-    /// The source rows the destination needs (for drawing only those).
-    pub(crate) fn rows_needed(&self) -> impl Iterator<Item = usize> + '_ {
-        self.yofs.iter().flatten().copied()
+    /// The same plan over a source that keeps only the rows and columns it reads, stored
+    /// in order: returns those logical rows and columns (ascending) and the plan indexing
+    /// the compact source.
+    pub(crate) fn compacted(&self) -> (Vec<usize>, Vec<usize>, ResizePlan) {
+        let mut rows: Vec<usize> = self.yofs.iter().flatten().copied().collect();
+        rows.sort_unstable();
+        rows.dedup();
+        let mut cols: Vec<usize> = self
+            .taps
+            .iter()
+            .flat_map(|t| [t.p0 / 3, t.p1 / 3])
+            .collect();
+        cols.sort_unstable();
+        cols.dedup();
+        let at = |keep: &[usize], i: usize| keep.binary_search(&i).expect("kept above");
+        let plan = ResizePlan {
+            src: (cols.len(), rows.len()),
+            dst: self.dst,
+            taps: self
+                .taps
+                .iter()
+                .map(|t| Tap {
+                    p0: at(&cols, t.p0 / 3) * 3,
+                    p1: at(&cols, t.p1 / 3) * 3,
+                    ..*t
+                })
+                .collect(),
+            yofs: self
+                .yofs
+                .iter()
+                .map(|&[a, b]| [at(&rows, a), at(&rows, b)])
+                .collect(),
+            beta: self.beta.clone(),
+        };
+        (rows, cols, plan)
+    }
+
+    /// The destination rows and columns that read a source pixel inside the rectangle
+    /// `rows × cols` (source indices, inclusive): what must be recomputed when only those
+    /// source pixels changed.
+    pub(crate) fn dst_window(
+        &self,
+        rows: [usize; 2],
+        cols: [usize; 2],
+    ) -> (std::ops::Range<usize>, std::ops::Range<usize>) {
+        // Both taps are non-decreasing along the destination, so the readers are a run.
+        let dy0 = self.yofs.partition_point(|y| y[1] < rows[0]);
+        let dy1 = self.yofs.partition_point(|y| y[0] <= rows[1]);
+        let dx0 = self.taps.partition_point(|t| t.p1 / 3 < cols[0]);
+        let dx1 = self.taps.partition_point(|t| t.p0 / 3 <= cols[1]);
+        (dy0..dy1.max(dy0), dx0..dx1.max(dx0))
     }
 
     /// Horizontal pass of one source row into `out` (`dst_w * 3` values).
     ///
     /// Stores `sum >> 4`, the only form the vertical kernel uses; sums are at most
     /// 255 · 2048, so the shifted value always fits in 15 bits.
-    fn hpass(&self, src: &Rgb8Image, row: usize, out: &mut [u16]) {
+    fn hpass(&self, src: &Rgb8Image, row: usize, dxs: std::ops::Range<usize>, out: &mut [u16]) {
         // SWAR: the three channels ride in 21-bit lanes of one u64, so each tap is one
         // multiply. A lane holds at most 255 · (a0 + a1) ≤ 255 · 2049 < 2^21: no carries.
         const MASK: u64 = (1 << 21) - 1;
@@ -117,7 +165,7 @@ impl ResizePlan {
             let px: &[u8; 3] = s[p..p + 3].try_into().expect("3 bytes");
             u64::from(px[0]) | (u64::from(px[1]) << 21) | (u64::from(px[2]) << 42)
         };
-        for (o, t) in out.chunks_exact_mut(3).zip(&self.taps) {
+        for (o, t) in out.chunks_exact_mut(3).zip(&self.taps[dxs]) {
             let sum = lanes(t.p0) * t.a0 as u64 + lanes(t.p1) * t.a1 as u64;
             o[0] = ((sum & MASK) >> 4) as u16;
             o[1] = (((sum >> 21) & MASK) >> 4) as u16;
@@ -130,8 +178,7 @@ impl ResizePlan {
 #[derive(Debug, Clone, Default)]
 pub(crate) struct ResizeScratch {
     pub(crate) plan: ResizePlan,
-    rows: [Vec<u16>; 2],
-    cached: [Option<usize>; 2],
+    pub(crate) rows: [Vec<u16>; 2],
 }
 
 impl ResizeScratch {
@@ -210,13 +257,29 @@ pub(crate) fn resize_into(
         return;
     }
     scratch.prepare(src.width, src.height, dst_w, dst_h);
-    let ResizeScratch { plan, rows, cached } = scratch;
+    let ResizeScratch { plan, rows } = scratch;
+    resize_window(plan, src, dst, 0..dst_h, 0..dst_w, rows);
+}
+
+/// The `INTER_LINEAR` resize of `src` by `plan`, for the destination pixels in
+/// `dys × dxs` only (the rest of `dst`, already `plan`'s size, is left alone).
+pub(crate) fn resize_window(
+    plan: &ResizePlan,
+    src: &Rgb8Image,
+    dst: &mut Rgb8Image,
+    dys: std::ops::Range<usize>,
+    dxs: std::ops::Range<usize>,
+    rows: &mut [Vec<u16>; 2],
+) {
+    let n = dxs.len() * 3;
     for r in rows.iter_mut() {
-        r.resize(dst_w * 3, 0);
+        r.resize(n, 0);
     }
-    *cached = [None, None];
-    let row_bytes = dst_w * 3;
-    for (dy, (&[y0, y1], &[b0, b1])) in plan.yofs.iter().zip(&plan.beta).enumerate() {
+    let mut cached: [Option<usize>; 2] = [None, None];
+    let row_bytes = dst.width * 3;
+    let (x0, x1) = (dxs.start * 3, dxs.end * 3);
+    for dy in dys {
+        let ([y0, y1], [b0, b1]) = (plan.yofs[dy], plan.beta[dy]);
         // Keep the two most recent source rows: consecutive output rows share them.
         for (k, &sy) in [y0, y1].iter().enumerate() {
             if cached[k] == Some(sy) {
@@ -231,12 +294,12 @@ pub(crate) fn resize_into(
                     b[0].copy_from_slice(&a[0]);
                 }
             } else {
-                plan.hpass(src, sy, &mut rows[k]);
+                plan.hpass(src, sy, dxs.clone(), &mut rows[k]);
             }
             cached[k] = Some(sy);
         }
         vpass(
-            &mut dst.data[dy * row_bytes..(dy + 1) * row_bytes],
+            &mut dst.data[dy * row_bytes + x0..dy * row_bytes + x1],
             &rows[0],
             &rows[1],
             b0,
@@ -246,7 +309,7 @@ pub(crate) fn resize_into(
 }
 
 /// OpenCV's `resizeAreaFast_` for a 2×2 box: the rounded mean of four pixels.
-fn halve(src: &Rgb8Image, dst: &mut Rgb8Image) {
+pub(crate) fn halve(src: &Rgb8Image, dst: &mut Rgb8Image) {
     let sw = src.width * 3;
     for dy in 0..dst.height {
         let r0 = &src.data[2 * dy * sw..(2 * dy + 1) * sw];

@@ -11,7 +11,10 @@
 //!
 //! The rasterisers follow pygame 2.6.1's `draw.c` and OpenCV 4.x's `resize.cpp` /
 //! `drawing.cpp` pixel for pixel, so frames match gym_pusht's exactly (see
-//! `tests/render.rs`). [`Renderer`] keeps its buffers between frames for speed.
+//! `tests/render.rs`). [`Renderer`] makes frames incrementally (see `view.rs`): it stores
+//! only the canvas pixels the resize reads, keeps the layers that do not move
+//! ([`Layers`]), and redraws and resamples only what changed, with output identical to
+//! drawing the whole canvas (`tests/render_fast.rs`).
 //!
 //! [`DrawOp`] (de)serialises as `{"op": "Circle", "center": [x, y], ...}`, the form
 //! `tools/record_frames.py` records from gym_pusht. In gym_pusht's frames Chipmunk calls
@@ -20,6 +23,7 @@
 
 mod cv;
 mod pygame;
+mod view;
 
 use serde::{Deserialize, Serialize};
 
@@ -189,18 +193,84 @@ fn rgb(c: [u8; 4]) -> [u8; 3] {
     [c[0], c[1], c[2]]
 }
 
-/// Reusable rendering state: the canvas, scratch buffers and resize tables.
+/// One frame's ops grouped by how they change between frames, in drawing order
+/// (`under`, `moving`, `over`, `top`).
 ///
-/// Use one per thread and call [`Renderer::frame`] repeatedly; after the first frame of a
-/// given size it allocates nothing. For small frames it also skips canvas rows the resize
-/// never samples (about 60% of them at 96 px), which changes no output pixel.
+/// The grouping only lets [`Renderer`] reuse work: the frame is always exactly that of the
+/// concatenated list. `under` and `over` that equal the previous frame's are drawn once
+/// (`over` only if every op in it is opaque, i.e. not a `Segment`).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Layers<'a> {
+    /// Drawn first, usually constant over an episode: the goal polygons.
+    pub under: &'a [DrawOp],
+    /// The shapes that move: block and pusher.
+    pub moving: &'a [DrawOp],
+    /// Usually constant, drawn over the moving shapes: the walls (static shapes come after
+    /// the dynamic ones in Chipmunk's debug draw).
+    pub over: &'a [DrawOp],
+    /// Drawn last: the contact markers.
+    pub top: &'a [DrawOp],
+}
+
+impl<'a> Layers<'a> {
+    /// Every op in `moving`: nothing cached.
+    pub fn flat(ops: &'a [DrawOp]) -> Layers<'a> {
+        Layers {
+            moving: ops,
+            ..Layers::default()
+        }
+    }
+
+    /// Splits an op list in gym_pusht's order: the first `n_under` ops (goal polygons),
+    /// the trailing run of `Segment`s (contact markers), the `n_over` ops before that run
+    /// (the static shapes), and the moving shapes in between. Short lists give short
+    /// layers; the concatenation is always `ops`.
+    pub fn split(ops: &'a [DrawOp], n_under: usize, n_over: usize) -> Layers<'a> {
+        let n_top = ops
+            .iter()
+            .rev()
+            .take_while(|op| matches!(op, DrawOp::Segment { .. }))
+            .count();
+        let shapes_end = ops.len() - n_top;
+        let under_end = n_under.min(shapes_end);
+        let over_start = shapes_end.saturating_sub(n_over).max(under_end);
+        Layers {
+            under: &ops[..under_end],
+            moving: &ops[under_end..over_start],
+            over: &ops[over_start..shapes_end],
+            top: &ops[shapes_end..],
+        }
+    }
+
+    /// All ops in drawing order.
+    pub fn iter(&self) -> impl Iterator<Item = &'a DrawOp> + 'a {
+        let Layers {
+            under,
+            moving,
+            over,
+            top,
+        } = *self;
+        under.iter().chain(moving).chain(over).chain(top)
+    }
+}
+
+/// How many output sizes a [`Renderer`] keeps cached (an observation, a video frame and
+/// one more).
+const CACHED_SIZES: usize = 3;
+
+/// Reusable rendering state: a full canvas for [`Renderer::canvas`] and, per output size,
+/// the sampled canvas, its static layers and the last frame.
+///
+/// Use one per thread (or environment) and call [`Renderer::frame_layers`] or
+/// [`Renderer::frame`] repeatedly; after the first frame of a size it allocates nothing,
+/// draws only the canvas pixels that size's resize reads, and redraws only what changed.
 #[derive(Debug, Clone, Default)]
 pub struct Renderer {
-    surface: pygame::Surface,
-    out: Rgb8Image,
+    full: pygame::Surface,
     scratch: pygame::Scratch,
-    resize: cv::ResizeScratch,
-    live: Vec<bool>,
+    /// Most recently used last.
+    views: Vec<view::View>,
+    empty: Rgb8Image,
 }
 
 impl Renderer {
@@ -211,45 +281,46 @@ impl Renderer {
 
     /// Rasterises `ops` onto a fresh white 512×512 canvas, as `PushTEnv._draw` does.
     pub fn canvas(&mut self, ops: &[DrawOp]) -> &Rgb8Image {
-        self.draw(ops, None);
-        &self.surface.img
-    }
-
-    fn draw(&mut self, ops: &[DrawOp], live: Option<&[bool]>) {
-        self.surface.reset(CANVAS_SIZE, CANVAS_SIZE, [255; 3], live);
+        self.full.set_layout(CANVAS_SIZE, CANVAS_SIZE, None, None);
+        self.full.fill([255; 3]);
         for op in ops {
-            draw_op(&mut self.surface, &mut self.scratch, op);
+            draw_op(&mut self.full, &mut self.scratch, op);
         }
+        &self.full.img
     }
 
     /// A `size × size` frame: the canvas resized like `_get_img`, with the action marker
     /// when `action` is given (gym_pusht draws it only in `render()`, after a step).
     pub fn frame(&mut self, ops: &[DrawOp], size: usize, action: Option<[f64; 2]>) -> &Rgb8Image {
-        let n = CANVAS_SIZE;
-        if size < n && !cv::is_halving(n, n, size, size) {
-            self.resize.prepare(n, n, size, size);
-            self.live.clear();
-            self.live.resize(n, false);
-            for y in self.resize.plan.rows_needed() {
-                self.live[y] = true;
+        self.frame_layers(&Layers::flat(ops), size, action)
+    }
+
+    /// [`Renderer::frame`] of the ops of `layers` in order, reusing what did not change
+    /// since this renderer's last frame of that size. A `size` of 0 gives an empty image.
+    pub fn frame_layers(
+        &mut self,
+        layers: &Layers<'_>,
+        size: usize,
+        action: Option<[f64; 2]>,
+    ) -> &Rgb8Image {
+        if size == 0 {
+            return &self.empty;
+        }
+        match self.views.iter().position(|v| v.size() == size) {
+            Some(i) if i + 1 != self.views.len() => {
+                let v = self.views.remove(i);
+                self.views.push(v);
             }
-            let live = std::mem::take(&mut self.live);
-            self.draw(ops, Some(&live));
-            self.live = live;
-        } else {
-            self.draw(ops, None);
+            Some(_) => {}
+            None => {
+                if self.views.len() == CACHED_SIZES {
+                    self.views.remove(0);
+                }
+                self.views.push(view::View::new(size));
+            }
         }
-        cv::resize_into(
-            &self.surface.img,
-            size,
-            size,
-            &mut self.out,
-            &mut self.resize,
-        );
-        if let Some(a) = action {
-            draw_action_marker(&mut self.out, a);
-        }
-        &self.out
+        let view = self.views.last_mut().expect("pushed above");
+        view.frame(&mut self.scratch, layers, action)
     }
 }
 
@@ -354,7 +425,7 @@ fn fat_segment(
 pub fn draw_canvas(ops: &[DrawOp]) -> Rgb8Image {
     let mut r = Renderer::new();
     r.canvas(ops);
-    r.surface.img
+    r.full.img
 }
 
 /// `cv2.resize(img, (w, h))` with the default `INTER_LINEAR`, bit-exact for 8-bit RGB.
@@ -388,7 +459,5 @@ pub fn draw_action_marker(img: &mut Rgb8Image, action: [f64; 2]) {
 /// `action` is given. `frame(ops, 96, None)` is the pixel observation and
 /// `frame(ops, 680, last_action)` is `render()`.
 pub fn frame(ops: &[DrawOp], size: usize, action: Option<[f64; 2]>) -> Rgb8Image {
-    let mut r = Renderer::new();
-    r.frame(ops, size, action);
-    r.out
+    Renderer::new().frame(ops, size, action).clone()
 }

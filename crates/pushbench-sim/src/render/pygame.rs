@@ -5,7 +5,8 @@
 //! image here). Only what gym_pusht's `DrawOptions` reaches is covered: filled polygons,
 //! filled circles, `lines` of any width, and single anti-aliased lines.
 //!
-//! They draw onto a [`Surface`], which may skip rows nobody will read (see there).
+//! They draw onto a [`Surface`], which may store only the pixels somebody will read (see
+//! there).
 
 use super::Rgb8Image;
 
@@ -38,82 +39,200 @@ impl Rgb8Image {
     }
 }
 
-/// A pygame surface: the image plus which rows are worth drawing.
+/// No storage slot: the row or column is not kept.
+const NONE: u32 = u32::MAX;
+
+/// A rectangle of storage pixels, inclusive on both ends; empty when `r0 > r1`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Region {
+    pub(crate) r0: usize,
+    pub(crate) r1: usize,
+    pub(crate) c0: usize,
+    pub(crate) c1: usize,
+}
+
+impl Region {
+    /// The region holding no pixel.
+    pub(crate) const EMPTY: Region = Region {
+        r0: usize::MAX,
+        r1: 0,
+        c0: usize::MAX,
+        c1: 0,
+    };
+
+    /// Whether no pixel is inside.
+    #[inline]
+    pub(crate) fn is_empty(&self) -> bool {
+        self.r0 > self.r1
+    }
+
+    /// Grows to include columns `c0..=c1` of row `r`.
+    #[inline]
+    fn include(&mut self, r: usize, c0: usize, c1: usize) {
+        self.r0 = self.r0.min(r);
+        self.r1 = self.r1.max(r);
+        self.c0 = self.c0.min(c0);
+        self.c1 = self.c1.max(c1);
+    }
+
+    /// The smallest region holding both.
+    pub(crate) fn union(self, o: Region) -> Region {
+        Region {
+            r0: self.r0.min(o.r0),
+            r1: self.r1.max(o.r1),
+            c0: self.c0.min(o.c0),
+            c1: self.c1.max(o.c1),
+        }
+    }
+
+    /// Whether the two share a pixel.
+    pub(crate) fn intersects(&self, o: &Region) -> bool {
+        !self.is_empty()
+            && !o.is_empty()
+            && self.r0 <= o.r1
+            && o.r0 <= self.r1
+            && self.c0 <= o.c1
+            && o.c0 <= self.c1
+    }
+}
+
+impl Default for Region {
+    fn default() -> Self {
+        Region::EMPTY
+    }
+}
+
+/// A pygame surface of a logical size whose pixels are stored only on chosen rows and
+/// columns.
 ///
-/// Rows that are not live are never read afterwards (the resize to a small observation
-/// samples only some rows), so writes to them are skipped. The clip rectangle, and so
-/// every pixel rule, is still the whole image: skipping never changes a live pixel.
+/// A small observation is a resize of the 512 canvas that reads only some of its rows and
+/// columns (about 2 × 96 of each at 96 px), so only those are stored (compactly, in
+/// order) and written. Every pixel rule, clipping included, still works on the logical
+/// canvas: a stored pixel ends up exactly as on a fully drawn canvas. With every row and
+/// column kept it is a plain canvas. The surface also records which stored pixels were
+/// written ([`Surface::take_touched`]), so a caller can undo or resample just those.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Surface {
+    /// The stored pixels: `rows kept × columns kept`.
     pub(crate) img: Rgb8Image,
-    live: Vec<bool>,
+    w: i32,
+    h: i32,
+    /// Logical row → storage row, or `NONE`.
+    row_slot: Vec<u32>,
+    /// Logical column → storage column, or `NONE`.
+    col_slot: Vec<u32>,
+    /// For each logical column `x` (and `w`): the first storage column at or after `x`.
+    col_from: Vec<u32>,
+    touched: Region,
 }
 
 impl Surface {
-    /// Resets to a `w × h` surface filled with `c` on the rows `live` marks (all if `None`).
-    pub(crate) fn reset(&mut self, w: usize, h: usize, c: [u8; 3], live: Option<&[bool]>) {
-        self.img.width = w;
-        self.img.height = h;
-        self.img.data.resize(w * h * 3, 0);
-        self.live.clear();
-        match live {
-            Some(rows) => self
-                .live
-                .extend((0..h).map(|y| rows.get(y).copied().unwrap_or(false))),
-            None => self.live.resize(h, true),
-        }
-        if w == 0 {
-            return;
-        }
-        let uniform = c[0] == c[1] && c[1] == c[2];
-        for (row, &live) in self.img.data.chunks_exact_mut(w * 3).zip(&self.live) {
-            if !live {
-                continue;
-            }
-            if uniform {
-                row.fill(c[0]); // memset: white canvases are the common case
-            } else {
-                for px in row.chunks_exact_mut(3) {
-                    px.copy_from_slice(&c);
+    /// Sets a `w × h` logical surface that keeps the given logical rows and columns
+    /// (ascending, no repeats; `None` keeps all). Pixel values are left as they are.
+    pub(crate) fn set_layout(
+        &mut self,
+        w: usize,
+        h: usize,
+        rows: Option<&[usize]>,
+        cols: Option<&[usize]>,
+    ) {
+        fn slots(n: usize, keep: Option<&[usize]>, out: &mut Vec<u32>) -> usize {
+            out.clear();
+            match keep {
+                None => out.extend((0..n).map(|i| i as u32)),
+                Some(keep) => {
+                    out.resize(n, NONE);
+                    for (slot, &i) in keep.iter().enumerate() {
+                        out[i] = slot as u32;
+                    }
                 }
             }
+            keep.map_or(n, <[usize]>::len)
         }
+        self.w = w as i32;
+        self.h = h as i32;
+        let stored_rows = slots(h, rows, &mut self.row_slot);
+        let stored_cols = slots(w, cols, &mut self.col_slot);
+        self.col_from.clear();
+        let mut next = 0u32;
+        for x in 0..=w {
+            self.col_from.push(next);
+            if x < w && self.col_slot[x] != NONE {
+                next += 1;
+            }
+        }
+        self.img.width = stored_cols;
+        self.img.height = stored_rows;
+        self.img.data.resize(stored_cols * stored_rows * 3, 0);
+        self.touched = Region::EMPTY;
+    }
+
+    /// Fills every stored pixel with `c` (not recorded as touched).
+    pub(crate) fn fill(&mut self, c: [u8; 3]) {
+        if c[0] == c[1] && c[1] == c[2] {
+            self.img.data.fill(c[0]); // memset: white canvases are the common case
+        } else {
+            for px in self.img.data.chunks_exact_mut(3) {
+                px.copy_from_slice(&c);
+            }
+        }
+    }
+
+    /// The stored pixels written since the last call (or since the layout was set).
+    pub(crate) fn take_touched(&mut self) -> Region {
+        std::mem::replace(&mut self.touched, Region::EMPTY)
     }
 
     #[inline]
     fn width(&self) -> i32 {
-        self.img.width as i32
+        self.w
     }
 
     #[inline]
     fn height(&self) -> i32 {
-        self.img.height as i32
+        self.h
     }
 
-    /// Whether row `y` (inside the image) is drawn.
+    /// Whether row `y` (inside the surface) is stored.
     #[inline]
     fn live(&self, y: i32) -> bool {
-        self.live[y as usize]
+        self.row_slot[y as usize] != NONE
     }
 
-    /// `set_at`: one pixel, ignored outside the image.
+    /// The storage byte offset of pixel `(x, y)`, if it is inside and stored.
+    #[inline]
+    fn slot(&self, x: i32, y: i32) -> Option<(usize, usize)> {
+        if !self.inside(x, y) {
+            return None;
+        }
+        let (r, c) = (self.row_slot[y as usize], self.col_slot[x as usize]);
+        (r != NONE && c != NONE).then_some((r as usize, c as usize))
+    }
+
+    /// `set_at`: one pixel, ignored outside the surface.
     #[inline]
     fn set_at(&mut self, x: i32, y: i32, c: [u8; 3]) {
-        if !self.inside(x, y) || !self.live(y) {
-            return;
+        if let Some((r, col)) = self.slot(x, y) {
+            self.put(r, col, c);
         }
-        let i = (y as usize * self.img.width + x as usize) * 3;
-        self.img.data[i..i + 3].copy_from_slice(&c);
     }
 
-    /// `get_at` for the anti-aliasing blend; the caller has checked the bounds.
+    /// Writes stored pixel `(r, col)`.
     #[inline]
-    fn get_at(&self, x: i32, y: i32) -> [u8; 3] {
-        let i = (y as usize * self.img.width + x as usize) * 3;
+    fn put(&mut self, r: usize, col: usize, c: [u8; 3]) {
+        let i = (r * self.img.width + col) * 3;
+        self.img.data[i..i + 3].copy_from_slice(&c);
+        self.touched.include(r, col, col);
+    }
+
+    /// Reads stored pixel `(r, col)`.
+    #[inline]
+    fn get(&self, r: usize, col: usize) -> [u8; 3] {
+        let i = (r * self.img.width + col) * 3;
         [self.img.data[i], self.img.data[i + 1], self.img.data[i + 2]]
     }
 
-    /// `inside_clip`: the clip rectangle is the whole image.
+    /// `inside_clip`: the clip rectangle is the whole surface.
     #[inline]
     fn inside(&self, x: i32, y: i32) -> bool {
         x >= 0 && y >= 0 && x < self.width() && y < self.height()
@@ -123,7 +242,11 @@ impl Surface {
     #[inline]
     fn hline_clip(&mut self, x1: i32, y: i32, x2: i32, c: [u8; 3]) {
         let (w, h) = (self.width(), self.height());
-        if y < 0 || y >= h || !self.live(y) {
+        if y < 0 || y >= h {
+            return;
+        }
+        let r = self.row_slot[y as usize];
+        if r == NONE {
             return;
         }
         let (lo, hi) = if x2 < x1 { (x2, x1) } else { (x1, x2) };
@@ -131,7 +254,15 @@ impl Surface {
         if hi < 0 || lo >= w {
             return;
         }
-        self.img.fill_span(y as usize, lo as usize, hi as usize, c);
+        let (c0, c1) = (
+            self.col_from[lo as usize] as usize,
+            self.col_from[hi as usize + 1] as usize,
+        );
+        if c0 >= c1 {
+            return; // no stored column in the run
+        }
+        self.img.fill_span(r as usize, c0, c1 - 1, c);
+        self.touched.include(r as usize, c0, c1 - 1);
     }
 }
 
@@ -448,13 +579,17 @@ pub(crate) fn line(img: &mut Surface, mut x1: i32, mut y1: i32, x2: i32, y2: i32
 /// computed in `f32` and truncated, as pygame does.
 #[inline]
 fn aa_put(img: &mut Surface, x: i32, y: i32, c: [u8; 3], brightness: f32) {
-    if !img.inside(x, y) || !img.live(y) {
+    let Some((r, col)) = img.slot(x, y) else {
         return;
-    }
-    let bg = img.get_at(x, y);
+    };
+    let bg = img.get(r, col);
     let mix =
         |fg: u8, bg: u8| (brightness * f32::from(fg) + (1.0 - brightness) * f32::from(bg)) as u8;
-    img.set_at(x, y, [mix(c[0], bg[0]), mix(c[1], bg[1]), mix(c[2], bg[2])]);
+    img.put(
+        r,
+        col,
+        [mix(c[0], bg[0]), mix(c[1], bg[1]), mix(c[2], bg[2])],
+    );
 }
 
 /// `pygame.draw.aaline` / one segment of `aalines` with `blend=1` (pygame 2.6's Xiaolin
