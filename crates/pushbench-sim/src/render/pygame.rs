@@ -85,6 +85,21 @@ impl Region {
         }
     }
 
+    /// The pixels in both.
+    pub(crate) fn intersection(&self, o: &Region) -> Region {
+        let r = Region {
+            r0: self.r0.max(o.r0),
+            r1: self.r1.min(o.r1),
+            c0: self.c0.max(o.c0),
+            c1: self.c1.min(o.c1),
+        };
+        if r.r0 > r.r1 || r.c0 > r.c1 {
+            Region::EMPTY
+        } else {
+            r
+        }
+    }
+
     /// Whether the two share a pixel.
     pub(crate) fn intersects(&self, o: &Region) -> bool {
         !self.is_empty()
@@ -230,6 +245,24 @@ impl Surface {
     fn get(&self, r: usize, col: usize) -> [u8; 3] {
         let i = (r * self.img.width + col) * 3;
         [self.img.data[i], self.img.data[i + 1], self.img.data[i + 2]]
+    }
+
+    /// `set_at(x, y)` for every `y` in `y1..=y2`: a vertical run, clipped.
+    #[inline]
+    fn vline_clip(&mut self, x: i32, y1: i32, y2: i32, c: [u8; 3]) {
+        if x < 0 || x >= self.width() {
+            return;
+        }
+        let col = self.col_slot[x as usize];
+        if col == NONE {
+            return; // the whole run is in a column nobody reads
+        }
+        for y in y1.max(0)..=y2.min(self.height() - 1) {
+            let r = self.row_slot[y as usize];
+            if r != NONE {
+                self.put(r as usize, col as usize, c);
+            }
+        }
     }
 
     /// `inside_clip`: the clip rectangle is the whole surface.
@@ -473,9 +506,7 @@ pub(crate) fn line_width(
         if xinc {
             img.hline_clip(lt, y1, rb, c);
         } else {
-            for y in lt..=rb {
-                img.set_at(x1, y, c);
-            }
+            img.vline_clip(x1, lt, rb, c);
         }
     };
     while sign(x1 - x2, sx) != sx || sign(y1 - y2, sy) != sy {
@@ -515,9 +546,7 @@ pub(crate) fn line_width(
         img.hline_clip(left_top, y1, right_bottom, c);
     } else {
         while x1 != end_x && (img.inside(x1, left_top) || img.inside(x1, right_bottom)) {
-            for y in left_top..=right_bottom {
-                img.set_at(x1, y, c);
-            }
+            img.vline_clip(x1, left_top, right_bottom, c);
             let e2 = err;
             if e2 > -dx {
                 err -= dy;
@@ -529,9 +558,7 @@ pub(crate) fn line_width(
                 right_bottom += sy;
             }
         }
-        for y in left_top..=right_bottom {
-            img.set_at(x1, y, c);
-        }
+        img.vline_clip(x1, left_top, right_bottom, c);
     }
 }
 

@@ -47,10 +47,14 @@ pub(crate) struct View {
     over: Vec<DrawOp>,
     /// Whether `over` is in the base (only opaque ops can be).
     over_cached: bool,
-    /// Stored pixels each `over` op wrote on the base.
+    /// Stored pixels each `over` op writes (bounding boxes).
     over_regions: Vec<Region>,
-    /// Stored pixels where `canvas` differs from `base` (what the last frame wrote).
-    dirty: Region,
+    /// Per stored pixel: whether the `over` layer paints it.
+    over_mask: Vec<bool>,
+    /// Stored pixels where `canvas` may differ from `base` (what the last frame wrote).
+    dirty: Vec<Region>,
+    /// Scratch list of the regions a frame writes.
+    drawn: Vec<Region>,
     /// Whether `resized` holds the resample of `canvas`.
     resized_valid: bool,
     resized: Rgb8Image,
@@ -84,7 +88,9 @@ impl View {
             over: Vec::new(),
             over_cached: false,
             over_regions: Vec::new(),
-            dirty: Region::EMPTY,
+            over_mask: Vec::new(),
+            dirty: Vec::new(),
+            drawn: Vec::new(),
             resized_valid: false,
             resized: Rgb8Image::filled(size, size, [0; 3]),
             marked: Rgb8Image::default(),
@@ -107,26 +113,48 @@ impl View {
             self.rebuild_base(scratch, layers);
         }
         // Back to the base where the last frame drew, then this frame's moving layers.
-        restore(&mut self.canvas, &self.base, self.dirty);
+        for r in &self.dirty {
+            restore(&mut self.canvas, &self.base, *r);
+        }
         let _ = self.canvas.take_touched();
+        // What this frame writes, op by op: the block and the pusher far apart stay two
+        // small regions, not one bounding box over the arena.
+        let drawn = &mut self.drawn;
+        drawn.clear();
         for op in layers.moving {
             draw_op(&mut self.canvas, scratch, op);
+            push_nonempty(drawn, self.canvas.take_touched());
         }
-        let moved = self.canvas.take_touched();
-        let covered = self.over_regions.iter().any(|r| r.intersects(&moved));
-        let mut drawn = moved;
-        if !self.over_cached || covered {
+        if self.over_cached {
+            // The over layer is opaque and drawn last on the base, so wherever it paints,
+            // the full sequence ends with the base's pixel: put those back under the
+            // moving shapes (inside what they wrote, so no region grows).
+            for d in drawn.iter() {
+                for o in &self.over_regions {
+                    let r = d.intersection(o);
+                    if !r.is_empty() {
+                        copy_masked(&mut self.canvas, &self.base, &self.over_mask, r);
+                    }
+                }
+            }
+        } else {
             for op in layers.over {
                 draw_op(&mut self.canvas, scratch, op);
+                push_nonempty(drawn, self.canvas.take_touched());
             }
         }
         for op in layers.top {
             draw_op(&mut self.canvas, scratch, op);
+            push_nonempty(drawn, self.canvas.take_touched());
         }
-        drawn = drawn.union(self.canvas.take_touched());
-        let changed = self.dirty.union(drawn);
-        self.dirty = drawn;
-        self.resample(changed);
+        merge(drawn);
+        // The output changed where the last frame's or this frame's drawing is.
+        std::mem::swap(&mut self.dirty, drawn);
+        drawn.extend_from_slice(&self.dirty);
+        merge(drawn);
+        let changed = std::mem::take(drawn);
+        self.resample(&changed);
+        self.drawn = changed;
         match action {
             None => &self.resized,
             Some(a) => {
@@ -149,59 +177,104 @@ impl View {
             draw_op(&mut self.base, scratch, op);
         }
         self.over_regions.clear();
+        self.over_mask.clear();
         if self.over_cached {
+            // Which stored pixels the over layer paints: opaque ops leave the same pixel
+            // on a black and on a white surface exactly where they paint.
+            let probe = &mut self.canvas;
+            probe.fill([0; 3]);
+            for op in layers.over {
+                draw_op(probe, scratch, op);
+            }
+            let on_black = probe.img.data.clone();
+            probe.fill([255; 3]);
+            let _ = probe.take_touched();
+            for op in layers.over {
+                draw_op(probe, scratch, op);
+                push_nonempty(&mut self.over_regions, probe.take_touched());
+            }
+            self.over_mask.extend(
+                on_black
+                    .chunks_exact(3)
+                    .zip(probe.img.data.chunks_exact(3))
+                    .map(|(a, b)| a == b),
+            );
             let _ = self.base.take_touched();
             for op in layers.over {
                 draw_op(&mut self.base, scratch, op);
-                let r = self.base.take_touched();
-                self.over_regions.push(r);
             }
         }
         let _ = self.base.take_touched();
         self.canvas.img.data.copy_from_slice(&self.base.img.data);
-        self.dirty = Region::EMPTY;
+        self.dirty.clear();
         self.built = true;
         self.resized_valid = false;
     }
 
     /// Brings `resized` up to date with the canvas, which changed only inside `changed`
     /// (stored pixels) since `resized` was last valid.
-    fn resample(&mut self, changed: Region) {
+    fn resample(&mut self, changed: &[Region]) {
         let full = !self.resized_valid;
         self.resized_valid = true;
+        if !full && changed.is_empty() {
+            return;
+        }
         match self.resample {
-            Resample::Copy => {
-                if full || !changed.is_empty() {
-                    self.resized.data.copy_from_slice(&self.canvas.img.data);
-                }
-            }
-            Resample::Halve => {
-                if full || !changed.is_empty() {
-                    cv::halve(&self.canvas.img, &mut self.resized);
-                }
-            }
+            Resample::Copy => self.resized.data.copy_from_slice(&self.canvas.img.data),
+            Resample::Halve => cv::halve(&self.canvas.img, &mut self.resized),
+            Resample::Linear if full => cv::resize_window(
+                &self.plan,
+                &self.canvas.img,
+                &mut self.resized,
+                0..self.size,
+                0..self.size,
+                &mut self.rows,
+            ),
             Resample::Linear => {
-                let (dys, dxs) = if full {
-                    (0..self.size, 0..self.size)
-                } else if changed.is_empty() {
-                    return;
-                } else {
-                    self.plan
-                        .dst_window([changed.r0, changed.r1], [changed.c0, changed.c1])
-                };
-                if dys.is_empty() || dxs.is_empty() {
-                    return;
+                for r in changed {
+                    let (dys, dxs) = self.plan.dst_window([r.r0, r.r1], [r.c0, r.c1]);
+                    if dys.is_empty() || dxs.is_empty() {
+                        continue;
+                    }
+                    cv::resize_window(
+                        &self.plan,
+                        &self.canvas.img,
+                        &mut self.resized,
+                        dys,
+                        dxs,
+                        &mut self.rows,
+                    );
                 }
-                cv::resize_window(
-                    &self.plan,
-                    &self.canvas.img,
-                    &mut self.resized,
-                    dys,
-                    dxs,
-                    &mut self.rows,
-                );
             }
         }
+    }
+}
+
+/// Appends `r` unless it is empty.
+fn push_nonempty(list: &mut Vec<Region>, r: Region) {
+    if !r.is_empty() {
+        list.push(r);
+    }
+}
+
+/// Replaces overlapping regions by their bounding boxes until none overlap (fewer, larger
+/// regions: each pixel is then restored and resampled once).
+fn merge(list: &mut Vec<Region>) {
+    let mut i = 0;
+    while i < list.len() {
+        let mut grew = false;
+        let mut j = i + 1;
+        while j < list.len() {
+            if list[i].intersects(&list[j]) {
+                let r = list.swap_remove(j);
+                list[i] = list[i].union(r);
+                grew = true;
+            } else {
+                j += 1;
+            }
+        }
+        // A grown box may now overlap one already passed: look again from the start.
+        i = if grew { 0 } else { i + 1 };
     }
 }
 
@@ -214,6 +287,19 @@ fn all(n: usize) -> Vec<usize> {
 /// anti-aliased `Segment`, which blends).
 fn is_opaque(op: &DrawOp) -> bool {
     !matches!(op, DrawOp::Segment { .. })
+}
+
+/// Copies the stored pixels of `region` that `mask` marks from `base` into `canvas`.
+fn copy_masked(canvas: &mut Surface, base: &Surface, mask: &[bool], region: Region) {
+    let w = base.img.width;
+    for r in region.r0..=region.r1 {
+        for c in region.c0..=region.c1 {
+            if mask[r * w + c] {
+                let i = (r * w + c) * 3;
+                canvas.img.data[i..i + 3].copy_from_slice(&base.img.data[i..i + 3]);
+            }
+        }
+    }
 }
 
 /// Copies the stored pixels of `region` from `base` into `canvas` (same layout).
