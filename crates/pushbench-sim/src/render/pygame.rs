@@ -17,6 +17,8 @@ pub(crate) struct Scratch {
     pub(crate) pts: Vec<[i32; 2]>,
     /// Scanline intersections (`x_intersect` in draw.c).
     xs: Vec<i32>,
+    /// The polygon's non-horizontal edges.
+    edges: Vec<[i32; 4]>,
 }
 
 impl Rgb8Image {
@@ -138,6 +140,10 @@ pub(crate) struct Surface {
     col_slot: Vec<u32>,
     /// For each logical column `x` (and `w`): the first storage column at or after `x`.
     col_from: Vec<u32>,
+    /// The stored logical rows, ascending (storage row `k` is logical row `rows[k]`).
+    rows: Vec<i32>,
+    /// For each logical row `y` (and `h`): the first storage row at or after `y`.
+    row_from: Vec<u32>,
     touched: Region,
 }
 
@@ -176,6 +182,14 @@ impl Surface {
                 next += 1;
             }
         }
+        self.rows.clear();
+        self.row_from.clear();
+        for y in 0..=h {
+            self.row_from.push(self.rows.len() as u32);
+            if y < h && self.row_slot[y] != NONE {
+                self.rows.push(y as i32);
+            }
+        }
         self.img.width = stored_cols;
         self.img.height = stored_rows;
         self.img.data.resize(stored_cols * stored_rows * 3, 0);
@@ -208,10 +222,19 @@ impl Surface {
         self.h
     }
 
-    /// Whether row `y` (inside the surface) is stored.
+    /// The storage rows holding logical rows `y0..=y1` (inside the surface).
     #[inline]
-    fn live(&self, y: i32) -> bool {
-        self.row_slot[y as usize] != NONE
+    fn stored_rows(&self, y0: i32, y1: i32) -> std::ops::Range<usize> {
+        if y1 < y0 {
+            return 0..0;
+        }
+        self.row_from[y0 as usize] as usize..self.row_from[y1 as usize + 1] as usize
+    }
+
+    /// The logical row of storage row `k`.
+    #[inline]
+    fn stored_row(&self, k: usize) -> i32 {
+        self.rows[k]
     }
 
     /// The storage byte offset of pixel `(x, y)`, if it is inside and stored.
@@ -304,7 +327,13 @@ impl Surface {
 /// Scanline fill over integer rows with pygame's half-open edge rule (an edge covers
 /// `y1 <= y < y2`, plus the bottom row), intersections truncated toward zero, and a final
 /// pass that paints interior horizontal edges the scan misses.
-pub(crate) fn fill_polygon(img: &mut Surface, pts: &[[i32; 2]], xs: &mut Vec<i32>, c: [u8; 3]) {
+pub(crate) fn fill_polygon(
+    img: &mut Surface,
+    pts: &[[i32; 2]],
+    edges: &mut Vec<[i32; 4]>,
+    xs: &mut Vec<i32>,
+    c: [u8; 3],
+) {
     let n = pts.len();
     if n < 3 {
         return; // pygame raises ValueError for fewer than 3 points.
@@ -317,24 +346,26 @@ pub(crate) fn fill_polygon(img: &mut Surface, pts: &[[i32; 2]], xs: &mut Vec<i32
         img.hline_clip(minx, miny, maxx, c);
         return;
     }
-    // Rows outside the image draw nothing, so the scan may skip them.
+    // Each non-horizontal edge as (x1, y1, x2, y2) with y1 < y2, as draw.c orders it per row.
+    edges.clear();
+    for i in 0..n {
+        let prev = if i == 0 { n - 1 } else { i - 1 };
+        let (pa, pb) = (pts[prev], pts[i]);
+        if pa[1] < pb[1] {
+            edges.push([pa[0], pa[1], pb[0], pb[1]]);
+        } else if pa[1] > pb[1] {
+            edges.push([pb[0], pb[1], pa[0], pa[1]]);
+        }
+    }
+    // Rows outside the image draw nothing, and rows not stored are never read: the scan
+    // visits only the stored rows in range.
     let y_start = miny.max(0);
     let y_end = maxy.min(img.height() - 1);
-    for y in y_start..=y_end {
-        if !img.live(y) {
-            continue;
-        }
+    let rows = img.stored_rows(y_start, y_end);
+    for k in rows {
+        let y = img.stored_row(k);
         xs.clear();
-        for i in 0..n {
-            let prev = if i == 0 { n - 1 } else { i - 1 };
-            let (pa, pb) = (pts[prev], pts[i]);
-            let (x1, y1, x2, y2) = if pa[1] < pb[1] {
-                (pa[0], pa[1], pb[0], pb[1])
-            } else if pa[1] > pb[1] {
-                (pb[0], pb[1], pa[0], pa[1])
-            } else {
-                continue;
-            };
+        for &[x1, y1, x2, y2] in edges.iter() {
             if (y >= y1 && y < y2) || (y == maxy && y2 == maxy) {
                 let (yf, x1f, y1f) = (f64::from(y), f64::from(x1), f64::from(y1));
                 let x = (yf - y1f) * (f64::from(x2) - x1f) / (f64::from(y2) - y1f) + x1f;
@@ -741,6 +772,6 @@ pub(crate) fn aaline(img: &mut Surface, from: [f32; 2], to: [f32; 2], c: [u8; 3]
 
 /// `fill_polygon` over the integer points already in `scratch.pts`.
 pub(crate) fn fill_scratch_polygon(img: &mut Surface, scratch: &mut Scratch, c: [u8; 3]) {
-    let Scratch { pts, xs } = scratch;
-    fill_polygon(img, pts, xs, c);
+    let Scratch { pts, xs, edges } = scratch;
+    fill_polygon(img, pts, edges, xs, c);
 }
