@@ -116,7 +116,7 @@ pub fn record_episode(
         frame_means: Vec::new(),
     };
     loop {
-        let frame = env.render(IMAGE_SIZE, false);
+        let frame = env.frame(IMAGE_SIZE, None);
         if frame.data.len() != FRAME_BYTES {
             return Err(DemosError::Internal(format!(
                 "renderer gave {} bytes for a {IMAGE_SIZE}×{IMAGE_SIZE} frame",

@@ -7,7 +7,7 @@
 use pushbench_sim::SimError;
 use pushbench_sim::env::Env;
 use pushbench_sim::geometry::Point;
-use pushbench_sim::render::{Rgb8Image, frame};
+use pushbench_sim::render::Rgb8Image;
 
 /// Whether frames can be drawn: always, since the renderer landed (exported to Python as
 /// `RENDER_AVAILABLE`, which the pixel tests key on).
@@ -33,19 +33,18 @@ impl std::fmt::Display for RenderError {
 ///
 /// The marker is a position rather than a flag because gym_pusht draws its last action even
 /// after a reset (its `_last_action` survives `reset()`), while the simulator forgets it.
+///
+/// The frame is the environment's own (its renderer redraws only what moved since its last
+/// frame of that size): copy it out before the next render.
 pub fn render_frame(
     env: &mut Env,
     size_px: usize,
     marker: Option<Point>,
-) -> Result<Rgb8Image, RenderError> {
+) -> Result<&Rgb8Image, RenderError> {
     if size_px == 0 {
         return Err(RenderError::Sim(SimError::Invalid(
             "image size must be at least 1 px".into(),
         )));
     }
-    Ok(match marker {
-        None => env.render(size_px, false),
-        Some(at) if env.last_action() == Some(at) => env.render(size_px, true),
-        Some(at) => frame(&env.draw_ops(), size_px, Some(at)),
-    })
+    Ok(env.frame(size_px, marker))
 }

@@ -138,11 +138,9 @@ impl Sim {
         size: usize,
         marker: Option<(f64, f64)>,
     ) -> PyResult<Bound<'py, PyArray3<u8>>> {
-        let img = {
-            let mut env = self.env();
-            render_frame(&mut env, size, marker.map(|(x, y)| [x, y])).map_err(render_err)?
-        };
-        let arr = PyArray1::from_vec(py, img.data);
+        let mut env = self.env();
+        let img = render_frame(&mut env, size, marker.map(|(x, y)| [x, y])).map_err(render_err)?;
+        let arr = PyArray1::from_slice(py, &img.data);
         arr.reshape([img.height, img.width, 3])
     }
 

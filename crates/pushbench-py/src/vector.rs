@@ -735,7 +735,7 @@ impl VecSim {
                     .par_iter_mut()
                     .map(|m| {
                         let at = if marker { m.last_action } else { None };
-                        render_frame(&mut m.env, size, at)
+                        render_frame(&mut m.env, size, at).cloned()
                     })
                     .collect::<Result<Vec<_>, _>>()
             };

@@ -160,6 +160,8 @@ pub struct Env {
     pushes: PushCounter,
     last_action: Option<Point>,
     coverage: f64,
+    /// The block pose (bits) `coverage` was computed at.
+    coverage_pose: Option<[u64; 3]>,
     escaped: bool,
     n_contacts: u64,
     renderer: Renderer,
@@ -182,6 +184,7 @@ impl Env {
             pushes: PushCounter::default(),
             last_action: None,
             coverage: 0.0,
+            coverage_pose: None,
             escaped: false,
             n_contacts: 0,
             renderer: Renderer::new(),
@@ -267,7 +270,8 @@ impl Env {
         self.last_action = None;
         self.escaped = false;
         self.n_contacts = self.world.contact_points().div_ceil(1000);
-        self.coverage = self.compute_coverage();
+        self.coverage_pose = None;
+        self.refresh_coverage();
         self.update_escape();
     }
 
@@ -280,6 +284,19 @@ impl Env {
             .map(|p| pose_local_to_world([goal[0], goal[1]], goal[2], p))
             .collect();
         self.goal_area = pieces_area(&self.goal_pieces);
+    }
+
+    /// Recomputes the coverage unless the block has not moved since it was computed.
+    ///
+    /// Exact: the block's world pieces come from its Chipmunk transform, which is a function
+    /// of its angle and origin alone (`cpBodyGetPosition` is the transform's translation),
+    /// so the same pose bits give the same pieces and the same coverage.
+    fn refresh_coverage(&mut self) {
+        let pose = self.world.block_pose().map(f64::to_bits);
+        if self.coverage_pose != Some(pose) {
+            self.coverage = self.compute_coverage();
+            self.coverage_pose = Some(pose);
+        }
     }
 
     fn compute_coverage(&self) -> f64 {
@@ -305,7 +322,7 @@ impl Env {
         self.steps += 1;
         self.last_action = Some(action);
         self.n_contacts = self.world.contact_points().div_ceil(1000);
-        self.coverage = self.compute_coverage();
+        self.refresh_coverage();
         self.pushes.update(self.surface_gap());
         self.update_escape();
         let task = self.config.task;

@@ -46,7 +46,7 @@ fn time_steps(env: &mut Env, steps: u64, episode_steps: u64, pixels: usize) -> a
         let step = env.step(a)?;
         sink += step.obs[0] + step.reward;
         if pixels > 0 {
-            let frame = env.render(pixels, false);
+            let frame = env.frame(pixels, None);
             sink += f64::from(frame.data[0]);
         }
     }
