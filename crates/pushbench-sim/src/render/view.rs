@@ -9,9 +9,11 @@
 //! Between frames of one environment the goal and the walls stay put. [`View`] keeps a
 //! *base* (white, the layers under the moving shapes, then the opaque layers over them) and
 //! the last canvas. A new frame restores from the base only the pixels the last frame
-//! wrote, draws the moving ops, redraws the over layer only if a moving op wrote inside
-//! it, draws the top ops, and resamples only the output pixels that read a changed source
-//! pixel. Every step is a pixel-for-pixel identity with drawing all layers in order on a
+//! wrote, draws the moving ops, copies the over layer's pixels back from the base where a
+//! moving op wrote over them (the over layer is opaque and last, so the base holds the
+//! final value there), draws the top ops, and resamples only the output pixels that read
+//! a changed source pixel. Dirty pixels are tracked per op as rectangles, so a pusher far
+//! from the block does not make one box over the arena. Every step is a pixel-for-pixel identity with drawing all layers in order on a
 //! fresh white canvas (`tests/render_fast.rs` checks it on thousands of random states).
 
 use super::pygame::{Region, Surface};
