@@ -123,7 +123,7 @@ fn run(task: Task, seed: u64, vis: Visibility, random_goal: bool, verbose: bool)
     if let (Some(est), Ok(g)) = (ctrl.inertia_estimate(), task.block()) {
         let dc = (est.cog[0] - g.center_of_gravity[0]).hypot(est.cog[1] - g.center_of_gravity[1]);
         let truth = g.moment / g.mass;
-        out.ident = Some((dc, (est.rho2_px2 - truth).abs() / truth));
+        out.ident = Some((dc, (est.inertia_ratio_px2 - truth).abs() / truth));
     }
     out.steps = env.steps();
     out.pushes = env.pushes();

@@ -1,9 +1,9 @@
 //! Debug helper: runs the planner on one state given on the command line
 //! (`--state ax,ay,bx,by,theta`).
 use pushbench_control::contact::contacts::ContactLibrary;
-use pushbench_control::contact::model::BlockParams;
 use pushbench_control::contact::planner::{self, Arena, PlannerConfig};
 use pushbench_control::contact::shape::BlockShape;
+use pushbench_planar::push_model::Inertia;
 use pushbench_sim::env::Task;
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
@@ -12,7 +12,7 @@ fn main() {
     let v: Vec<f64> = args[2].split(',').map(|x| x.parse().unwrap()).collect();
     let spec = TaskSpec::for_task(Task::PushT, Visibility::Full).unwrap();
     let shape = BlockShape::from_spec(spec.shape.as_ref().unwrap()).unwrap();
-    let params = BlockParams {
+    let params = Inertia {
         cog: [0.0, 45.0],
         inertia_ratio_px2: 3000.0,
     };
@@ -48,8 +48,7 @@ fn main() {
         let f = &lib.faces[0];
         let t = 12.0;
         let obs = planner::obstacle(&shape, pose, &arena, &cfg);
-        let touching =
-            pushbench_control::contact::geom::to_world(pose, f.disc_center(t, 15.0, 0.0));
+        let touching = pushbench_planar::geometry::to_world(pose, f.disc_center(t, 15.0, 0.0));
         let entry = planner::exit_point(&obs, pose, f, t, 15.0);
         println!(
             "touching {touching:.1?} entry {entry:.1?} box {:?}",

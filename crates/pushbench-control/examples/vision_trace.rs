@@ -11,8 +11,9 @@
 use pushbench_control::mpc::{MpcConfig, MpcController};
 use pushbench_control::vision::VisionController;
 use pushbench_control::{Controller, ObsKind, Observation, registry};
+use pushbench_planar::geometry::Point;
+use pushbench_planar::polygon::signed_area;
 use pushbench_sim::env::{Env, EnvConfig, Task};
-use pushbench_sim::geometry::{Point, signed_area};
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
 fn rounded(ring: &[Point]) -> Vec<[f64; 2]> {
@@ -58,7 +59,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for step in 0..config.max_steps.unwrap_or(300) as usize {
         let obs = env.obs();
         let action = v.act(&Observation::Pixels(env.render(96, false)))?;
-        if let Some(shape) = v.inner_spec().and_then(|s| s.shape) {
+        if let Some(shape) = v.inner_spec().ok().flatten().and_then(|s| s.shape) {
             let now = rounded(&shape.exterior);
             if shown.as_ref() != Some(&now) {
                 println!(

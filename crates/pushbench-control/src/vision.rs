@@ -56,20 +56,25 @@ impl VisionController {
     }
 
     /// The spec the inner controller was reset with: the episode's, or under `blind` the
-    /// recovered shape and pusher radius at visibility `shape` (None before the first frame
-    /// of a blind episode).
-    pub fn inner_spec(&self) -> Option<TaskSpec> {
-        let spec = self.spec.as_ref()?;
+    /// recovered shape and pusher radius at visibility `shape` (`Ok(None)` before reset or
+    /// the first frame of a blind episode; an error when the recovered outline cannot be made
+    /// into a polygon).
+    pub fn inner_spec(&self) -> Result<Option<TaskSpec>, ControlError> {
+        let Some(spec) = self.spec.as_ref() else {
+            return Ok(None);
+        };
         if spec.shape.is_some() {
-            return Some(spec.clone());
+            return Ok(Some(spec.clone()));
         }
-        let shape = self.perception.recovered_shape_spec()?;
+        let Some(shape) = self.perception.recovered_shape_spec()? else {
+            return Ok(None);
+        };
         let mut s = spec.clone();
         s.shape = Some(shape);
         s.pusher_radius = Some(self.perception.pusher_radius_px());
         // Polygon and pusher radius, nothing else: what the `shape` level tells.
         s.visibility = Visibility::Shape;
-        Some(s)
+        Ok(Some(s))
     }
 }
 
@@ -96,7 +101,7 @@ impl Controller for VisionController {
         }
         let est = self.perception.observe(frame)?;
         if !self.inner_ready {
-            let spec = self.inner_spec().ok_or(ControlError::MissingSpec(
+            let spec = self.inner_spec()?.ok_or(ControlError::MissingSpec(
                 "a shape (recovery from the first frame failed)",
             ))?;
             self.inner.reset(&spec)?;

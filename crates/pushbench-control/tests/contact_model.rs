@@ -2,16 +2,17 @@
 //! digital twin (a private Chipmunk world) agree with each other and with gym_pusht's world,
 //! and identification recovers the withheld mass distribution.
 
-use pushbench_control::contact::geom::{add, rotate, scale, sub, to_world};
 use pushbench_control::contact::identify::{Identifier, IdentifyConfig, Sample};
-use pushbench_control::contact::model::{BlockParams, ModelState, QuasiStaticModel, push_arc};
+use pushbench_control::contact::model::{ModelState, QuasiStaticModel};
 use pushbench_control::contact::pusher::{PusherModel, PusherState};
 use pushbench_control::contact::shape::BlockShape;
 use pushbench_control::contact::twin::Twin;
+use pushbench_planar::geometry::{add, rotate, scale, sub, to_world};
+use pushbench_planar::push_model::{Inertia, push_arc};
 use pushbench_sim::env::{Env, EnvConfig, Task};
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
-const TRUE: BlockParams = BlockParams {
+const TRUE: Inertia = Inertia {
     cog: [0.0, 45.0],
     inertia_ratio_px2: 3000.0,
 };
@@ -21,7 +22,7 @@ fn tee_shape() -> BlockShape {
     BlockShape::from_spec(spec.shape.as_ref().unwrap()).unwrap()
 }
 
-fn model(params: BlockParams) -> QuasiStaticModel {
+fn model(params: Inertia) -> QuasiStaticModel {
     QuasiStaticModel {
         shape: tee_shape(),
         params,
@@ -107,7 +108,7 @@ fn arc_prediction_matches_stepping() {
 #[test]
 fn identification_recovers_cog_and_inertia() {
     let shape = tee_shape();
-    let prior = BlockParams {
+    let prior = Inertia {
         cog: shape.area_centroid,
         inertia_ratio_px2: shape.uniform_inertia_ratio_px2,
     };

@@ -7,9 +7,9 @@ use pushbench_control::dubins::adapter::goal::GoalSet;
 use pushbench_control::dubins::adapter::identify::{Probe, fit_gain};
 use pushbench_control::dubins::adapter::pusher::PusherModel;
 use pushbench_control::dubins::adapter::shape::BlockShape;
-use pushbench_control::dubins::algorithm::se2::{integrate_body_twist, norm, sub, to_body};
 use pushbench_control::dubins::{by_name, direct, refined};
 use pushbench_control::{ControlError, Controller, Observation};
+use pushbench_planar::geometry::{integrate_body_twist, norm_hypot, sub, to_body};
 use pushbench_sim::env::{Env, EnvConfig, Task};
 use pushbench_sim::render::Rgb8Image;
 use pushbench_sim::spec::{ShapeSpec, TaskSpec, Visibility};
@@ -121,7 +121,7 @@ fn corners_of_a_square() {
         assert!(((site.cone_hi_rad - site.cone_lo_rad).to_degrees() - 90.0).abs() < 1.0);
         let mid = 0.5 * (site.cone_lo_rad + site.cone_hi_rad);
         let back = (-site.point_px[1]).atan2(-site.point_px[0]);
-        assert!(pushbench_control::dubins::algorithm::se2::wrap_angle(mid - back).abs() < 0.01);
+        assert!(pushbench_planar::geometry::wrap_angle(mid - back).abs() < 0.01);
     }
     // c = ρ of a uniform square: c² = (w² + h²)/12.
     assert!((shape.limit_surface.c2() - 2.0 * 3600.0 / 12.0).abs() < 1e-6);
@@ -139,10 +139,8 @@ fn approach_routes_keep_clear_of_the_letter() {
         for (i, site) in sites.iter().enumerate() {
             let other = &sites[(i + sites.len() / 2) % sites.len()];
             let mid = 0.5 * (other.cone_lo_rad + other.cone_hi_rad);
-            let start = pushbench_control::dubins::algorithm::se2::to_world(
-                pose,
-                other.pusher_body_px(mid, 15.0, 30.0),
-            );
+            let start =
+                pushbench_planar::geometry::to_world(pose, other.pusher_body_px(mid, 15.0, 30.0));
             let planner = ApproachPlanner::new(
                 &shape,
                 pose,
@@ -153,15 +151,13 @@ fn approach_routes_keep_clear_of_the_letter() {
                 [0.0, 0.0, 512.0, 512.0],
             );
             let m = 0.5 * (site.cone_lo_rad + site.cone_hi_rad);
-            let goal = pushbench_control::dubins::algorithm::se2::to_world(
-                pose,
-                site.pusher_body_px(m, 15.0, 5.0),
-            );
+            let goal =
+                pushbench_planar::geometry::to_world(pose, site.pusher_body_px(m, 15.0, 5.0));
             let Some(path) = planner.path_to(goal) else {
                 continue;
             };
             checked += 1;
-            assert!(norm(sub(*path.last().unwrap(), goal)) < 1e-9);
+            assert!(norm_hypot(sub(*path.last().unwrap(), goal)) < 1e-9);
             let mut prev = start;
             for &w in &path {
                 // Dense check of the pusher's clearance along each leg.
@@ -197,12 +193,12 @@ fn pusher_model_matches_the_world_and_inverts() {
     for target in [[90.0, 70.0], [120.0, 40.0], [100.0, 100.0]] {
         let (pp, vv) = m.predict(p, v, target);
         let o = env.step(target).unwrap().obs;
-        assert!(norm(sub(pp, [o[0], o[1]])) < 1e-9);
+        assert!(norm_hypot(sub(pp, [o[0], o[1]])) < 1e-9);
         (p, v) = (pp, vv);
     }
     // The inverse with no velocity weight lands exactly on the requested position.
     let a = m.target(p, v, [110.0, 95.0], [0.0, 0.0], 0.0);
-    assert!(norm(sub(m.predict(p, v, a).0, [110.0, 95.0])) < 1e-9);
+    assert!(norm_hypot(sub(m.predict(p, v, a).0, [110.0, 95.0])) < 1e-9);
 }
 
 #[test]

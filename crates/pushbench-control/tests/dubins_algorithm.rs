@@ -2,11 +2,11 @@
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
-use pushbench_control::dubins::algorithm::planner::advance;
-use pushbench_control::dubins::algorithm::se2::{integrate_body_twist, wrap_angle};
 use pushbench_control::dubins::algorithm::{
     DubinsPath, FlatPushing, FlatnessError, LimitSurface, PointContact, Stabilizer, Word,
 };
+use pushbench_planar::dubins::advance;
+use pushbench_planar::geometry::{integrate_body_twist, wrap_angle};
 
 fn close(a: f64, b: f64, tol: f64) -> bool {
     (a - b).abs() <= tol
@@ -177,7 +177,7 @@ fn sticking_pusher_velocity_matches_contact_point() {
     let ds = 1e-4;
     let next = integrate_body_twist(pose, [t[0] * ds, t[1] * ds, t[2] * ds]);
     let p = f.contact().point_px;
-    let pw = pushbench_control::dubins::algorithm::se2::to_world(next, p);
+    let pw = pushbench_planar::geometry::to_world(next, p);
     assert!(close((pw[0] - p[0]) / ds, v[0], 1e-3) && close((pw[1] - p[1]) / ds, v[1], 1e-3));
     let cmd = f.contact_frame_command(k);
     assert!(cmd[0] > 0.0, "the pusher moves into the object");

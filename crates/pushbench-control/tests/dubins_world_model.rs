@@ -3,7 +3,7 @@
 
 use pushbench_control::dubins::adapter::contacts::contact_sites;
 use pushbench_control::dubins::adapter::shape::BlockShape;
-use pushbench_control::dubins::algorithm::se2::{body_twist_between, to_world};
+use pushbench_planar::geometry::{body_twist_between, to_world};
 use pushbench_sim::env::{Env, EnvConfig, Task};
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
@@ -29,7 +29,7 @@ fn corner_push_follows_limit_surface() {
                     .unwrap();
                 let before = env.obs();
                 // Push a little along the world force direction.
-                let fw = pushbench_control::dubins::algorithm::se2::rotate(f, pose[2]);
+                let fw = pushbench_planar::geometry::rotate(f, pose[2]);
                 let target = [pw[0] + 3.0 * fw[0], pw[1] + 3.0 * fw[1]];
                 let after = env.step(target).unwrap().obs;
                 let t = body_twist_between(
@@ -37,10 +37,7 @@ fn corner_push_follows_limit_surface() {
                     [
                         after[2],
                         after[3],
-                        before[4]
-                            + pushbench_control::dubins::algorithm::se2::wrap_angle(
-                                after[4] - before[4],
-                            ),
+                        before[4] + pushbench_planar::geometry::wrap_angle(after[4] - before[4]),
                     ],
                 );
                 let pred = ls.twist_of_point_force(site.point_px, f);
@@ -85,10 +82,7 @@ fn step_model_predicts_the_world() {
             let mut env = Env::new(EnvConfig::benchmark(task)).unwrap();
             env.reset_to_state([pw[0], pw[1], pose[0], pose[1], pose[2]], Some(0))
                 .unwrap();
-            let fw = pushbench_control::dubins::algorithm::se2::rotate(
-                [angle.cos(), angle.sin()],
-                pose[2],
-            );
+            let fw = pushbench_planar::geometry::rotate([angle.cos(), angle.sin()], pose[2]);
             // Three steps of a push along a bending line of targets, model state carried over.
             let o = env.obs();
             let (mut p, mut v, mut bv) = ([o[0], o[1]], [0.0, 0.0], [0.0; 3]);
@@ -101,8 +95,7 @@ fn step_model_predicts_the_world() {
                 ];
                 let st = model.simulate(mpose, bv, p, v, target);
                 let o = env.step(target).unwrap().obs;
-                let th = mpose[2]
-                    + pushbench_control::dubins::algorithm::se2::wrap_angle(o[4] - mpose[2]);
+                let th = mpose[2] + pushbench_planar::geometry::wrap_angle(o[4] - mpose[2]);
                 let err = (st.pose[0] - o[2]).hypot(st.pose[1] - o[3]);
                 assert!(
                     err < 0.3,

@@ -5,12 +5,12 @@ use pushbench_control::mpc::body::Block;
 use pushbench_control::mpc::candidates;
 use pushbench_control::mpc::contacts::ContactSet;
 use pushbench_control::mpc::executor::{ExecParams, PushCtx, PushState};
-use pushbench_control::mpc::geom::to_world;
-use pushbench_control::mpc::model::{Inertia, advance};
 use pushbench_control::mpc::pusher::PusherModel;
 use pushbench_control::mpc::twin::TwinSpec;
 use pushbench_control::mpc::{MpcController, rollout};
 use pushbench_control::{ControlError, Controller, Observation};
+use pushbench_planar::geometry::to_world;
+use pushbench_planar::push_model::{Inertia, advance};
 use pushbench_sim::env::{Env, EnvConfig, Task};
 use pushbench_sim::render::Rgb8Image;
 use pushbench_sim::spec::{TaskSpec, Visibility};
@@ -89,9 +89,9 @@ fn shape_visibility_works_and_identifies_the_tee() {
         est.cog
     );
     assert!(
-        (est.rho2_px2 - 3000.0).abs() < 300.0,
+        (est.inertia_ratio_px2 - 3000.0).abs() < 300.0,
         "ρ² estimate {}",
-        est.rho2_px2
+        est.inertia_ratio_px2
     );
     let used = r.ctrl.inertia_in_use().unwrap();
     assert_eq!(used, est);
@@ -180,7 +180,7 @@ fn arc_model_matches_the_twin() {
         let contacts = ContactSet::new(&block.polygon, 15.0);
         let inertia = Inertia {
             cog: g.center_of_gravity,
-            rho2_px2: g.moment / g.mass,
+            inertia_ratio_px2: g.moment / g.mass,
         };
         let cands = candidates::select(&contacts, &inertia, 15.0);
         let model = PusherModel::gym_pusht();

@@ -4,8 +4,8 @@ use pushbench_control::perception::report::GreedyPositionController;
 use pushbench_control::perception::{AccuracyConfig, accuracy_report};
 use pushbench_control::vision::wrap;
 use pushbench_control::{Controller, Observation};
+use pushbench_planar::polygon::signed_area;
 use pushbench_sim::env::{Env, EnvConfig, Task};
-use pushbench_sim::geometry::signed_area;
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
 #[test]
@@ -45,9 +45,12 @@ fn blind_inner_controller_gets_a_shape_spec() {
     assert!(spec.shape.is_none());
     let mut c = wrap(Box::new(GreedyPositionController::new(0)));
     c.reset(&spec).unwrap();
-    assert!(c.inner_spec().is_none(), "no shape before the first frame");
+    assert!(
+        c.inner_spec().unwrap().is_none(),
+        "no shape before the first frame"
+    );
     c.act(&Observation::Pixels(env.render(96, false))).unwrap();
-    let inner = c.inner_spec().unwrap();
+    let inner = c.inner_spec().unwrap().unwrap();
     assert_eq!(inner.visibility, Visibility::Shape);
     let shape = inner.shape.unwrap();
     assert!(
@@ -76,7 +79,7 @@ fn a_block_cut_in_two_by_the_pusher_is_recovered_whole() {
     let mut c = wrap(Box::new(GreedyPositionController::new(0)));
     c.reset(&spec).unwrap();
     c.act(&Observation::Pixels(env.render(96, false))).unwrap();
-    let shape = c.inner_spec().unwrap().shape.unwrap();
+    let shape = c.inner_spec().unwrap().unwrap().shape.unwrap();
     let area = signed_area(&shape.exterior).abs();
     assert!((area - 6300.0).abs() < 200.0, "area {area}");
     let far = shape.exterior.iter().map(|v| v[1]).fold(f64::MIN, f64::max);

@@ -17,6 +17,7 @@
 
 use std::sync::OnceLock;
 
+use pushbench_planar::polygon::point_in_polygon;
 use pushbench_sim::block::BlockGeometry;
 use pushbench_sim::env::Task;
 use pushbench_sim::geometry::Point;
@@ -48,24 +49,8 @@ pub fn world_keypoints(local: &LocalKeypoints, pose: [f64; 3]) -> [Point; N_KEYP
     local.map(|p| [c * p[0] - s * p[1] + pose[0], s * p[0] + c * p[1] + pose[1]])
 }
 
-fn inside(ring: &[Point], p: Point) -> bool {
-    let mut inside = false;
-    let n = ring.len();
-    for i in 0..n {
-        let a = ring[i];
-        let b = ring[(i + n - 1) % n];
-        if (a[1] > p[1]) != (b[1] > p[1]) {
-            let x = (b[0] - a[0]) * (p[1] - a[1]) / (b[1] - a[1]) + a[0];
-            if p[0] < x {
-                inside = !inside;
-            }
-        }
-    }
-    inside
-}
-
 fn in_footprint(block: &BlockGeometry, p: Point) -> bool {
-    inside(&block.exterior, p) && !block.holes.iter().any(|h| inside(h, p))
+    point_in_polygon(p, &block.exterior, &block.holes)
 }
 
 fn compute(block: &BlockGeometry, position: Point) -> LocalKeypoints {

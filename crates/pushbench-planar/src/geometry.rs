@@ -1,17 +1,18 @@
-//! Plain polygon geometry in body or world coordinates (px, y down).
+//! 2-D vectors, angles and rigid poses in px (y down) and rad.
 //!
-//! Polygons are vertex lists without a repeated closing vertex. Signed areas follow the
-//! usual formula, so a polygon listed counter-clockwise in a y-up frame has positive area;
-//! in the y-down screen frame the same list appears clockwise.
+//! A pose `[x px, y px, θ rad]` maps a body-frame point `v` to `p + R(θ)·v` (Chipmunk's sense:
+//! positive θ turns +x toward +y; in the y-down screen frame that looks clockwise, but the
+//! algebra is the plain right-handed one). Small allocation-free helpers every controller and
+//! perception call many thousand times per plan; one definition keeps their rounding
+//! identical. Where two callers were measured with different roundings of the same quantity
+//! both forms are here under their own names ([`norm`] / [`norm_hypot`], [`to_world`] /
+//! [`transform_point`]), so that no result moves.
 
 /// A point or vector in px.
 pub type Point = [f64; 2];
 
-// ---- 2-D vectors and rigid poses --------------------------------------------------------
-//
-// Small allocation-free helpers every controller and perception use many thousand times per
-// plan; one definition keeps their rounding identical. A pose `[x px, y px, θ rad]` maps a
-// body-frame point `v` to `p + R(θ)·v` (Chipmunk's sense: positive θ turns +x toward +y).
+/// A planar pose `[x px, y px, θ rad]` (or a body twist `[v_x, v_y, ω]` in the same layout).
+pub type Pose = [f64; 3];
 
 /// `a + b`.
 #[inline]
@@ -50,6 +51,14 @@ pub fn norm(a: Point) -> f64 {
     (a[0] * a[0] + a[1] * a[1]).sqrt()
 }
 
+/// Euclidean length by `hypot`, px: the Dubins method's figures were measured with it, and a
+/// last-bit change moves its chaotic episodes (with [`norm`] `dubins-refined` lost one of its
+/// 650 episodes), so it keeps this form.
+#[inline]
+pub fn norm_hypot(a: Point) -> f64 {
+    a[0].hypot(a[1])
+}
+
 /// Distance between two points, px.
 #[inline]
 pub fn dist(a: Point, b: Point) -> f64 {
@@ -82,14 +91,26 @@ pub fn rotate(v: Point, theta_rad: f64) -> Point {
 
 /// World point of body-frame point `v` under `pose`: `p + R(θ)·v`, px.
 #[inline]
-pub fn to_world(pose: [f64; 3], v: Point) -> Point {
+pub fn to_world(pose: Pose, v: Point) -> Point {
     add([pose[0], pose[1]], rotate(v, pose[2]))
 }
 
 /// Body-frame point of world point `w` under `pose`: `R(−θ)·(w − p)`, px.
 #[inline]
-pub fn to_body(pose: [f64; 3], w: Point) -> Point {
+pub fn to_body(pose: Pose, w: Point) -> Point {
     rotate(sub(w, [pose[0], pose[1]]), -pose[2])
+}
+
+/// `a + k·b`.
+#[inline]
+pub fn add_scaled(a: Point, b: Point, k: f64) -> Point {
+    [a[0] + k * b[0], a[1] + k * b[1]]
+}
+
+/// Angle of a vector from +x, rad (`atan2(y, x)`).
+#[inline]
+pub fn angle_of(a: Point) -> f64 {
+    a[1].atan2(a[0])
 }
 
 /// Angle wrapped to (−π, π], rad.
@@ -105,146 +126,68 @@ pub fn wrap_angle(a_rad: f64) -> f64 {
     a
 }
 
-// ---- polygons ---------------------------------------------------------------------------
-
-/// Signed area (shoelace formula), px².
-pub fn signed_area(poly: &[Point]) -> f64 {
-    let n = poly.len();
-    let mut twice = 0.0;
-    for i in 0..n {
-        let [x0, y0] = poly[i];
-        let [x1, y1] = poly[(i + 1) % n];
-        twice += x0 * y1 - x1 * y0;
-    }
-    0.5 * twice
+/// Orders points by x, then y (a total order: `total_cmp` on each coordinate).
+pub fn cmp_xy(a: &Point, b: &Point) -> std::cmp::Ordering {
+    a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1]))
 }
 
-/// Area centroid of a simple polygon (either winding), px.
-pub fn centroid(poly: &[Point]) -> Point {
-    let n = poly.len();
-    let (mut cx, mut cy, mut twice) = (0.0, 0.0, 0.0);
-    for i in 0..n {
-        let [x0, y0] = poly[i];
-        let [x1, y1] = poly[(i + 1) % n];
-        let cross = x0 * y1 - x1 * y0;
-        twice += cross;
-        cx += (x0 + x1) * cross;
-        cy += (y0 + y1) * cross;
-    }
-    [cx / (3.0 * twice), cy / (3.0 * twice)]
+/// Orders points by y, then x: top to bottom, then left to right on the y-down screen.
+pub fn cmp_yx(a: &Point, b: &Point) -> std::cmp::Ordering {
+    a[1].total_cmp(&b[1]).then(a[0].total_cmp(&b[0]))
 }
 
-/// Second moment of area about the origin, ∫(x² + y²) dA, of a simple polygon, px⁴.
-///
-/// Sign-corrected so that either winding gives a positive value; multiply by the density
-/// (mass / area) to get the moment of inertia about the origin.
-pub fn polar_second_moment(poly: &[Point]) -> f64 {
-    let n = poly.len();
-    let mut acc = 0.0;
-    for i in 0..n {
-        let [x0, y0] = poly[i];
-        let [x1, y1] = poly[(i + 1) % n];
-        let cross = x0 * y1 - x1 * y0;
-        acc += cross * (x0 * x0 + x0 * x1 + x1 * x1 + y0 * y0 + y0 * y1 + y1 * y1);
-    }
-    let value = acc / 12.0;
-    if signed_area(poly) < 0.0 {
-        -value
-    } else {
-        value
-    }
+/// Angle wrapped to [0, 2π), rad.
+pub fn mod_two_pi(a_rad: f64) -> f64 {
+    let w = a_rad.rem_euclid(std::f64::consts::TAU);
+    if w >= std::f64::consts::TAU { 0.0 } else { w }
 }
 
-/// Intersection of two convex polygons (Sutherland–Hodgman), either winding.
-///
-/// Returns an empty list when they do not overlap. Exact up to floating-point rounding,
-/// which is what the coverage metric needs (shapely computes the same area).
-pub fn clip_convex(subject: &[Point], clip: &[Point]) -> Vec<Point> {
-    let mut output: Vec<Point> = subject.to_vec();
-    let n = clip.len();
-    if n < 3 || subject.len() < 3 {
-        return Vec::new();
-    }
-    let orientation = if signed_area(clip) >= 0.0 { 1.0 } else { -1.0 };
-    let mut input = Vec::with_capacity(output.len() + n);
-    for i in 0..n {
-        if output.is_empty() {
-            break;
-        }
-        let a = clip[i];
-        let b = clip[(i + 1) % n];
-        let side = |p: &Point| {
-            orientation * ((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]))
-        };
-        std::mem::swap(&mut input, &mut output);
-        output.clear();
-        let m = input.len();
-        for j in 0..m {
-            let p = input[j];
-            let q = input[(j + 1) % m];
-            let sp = side(&p);
-            let sq = side(&q);
-            if sp >= 0.0 {
-                output.push(p);
-            }
-            if (sp >= 0.0) != (sq >= 0.0) {
-                let t = sp / (sp - sq);
-                output.push([p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])]);
-            }
-        }
-    }
-    output
-}
-
-/// Distance from `p` to the closed segment `a`–`b`, px.
-pub fn segment_distance(p: Point, a: Point, b: Point) -> f64 {
-    let d = [b[0] - a[0], b[1] - a[1]];
-    let len2 = d[0] * d[0] + d[1] * d[1];
-    let t = if len2 > 0.0 {
-        (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (p[0] - a[0] - t * d[0]).hypot(p[1] - a[1] - t * d[1])
-}
-
-/// Even–odd point-in-ring test (a point exactly on the boundary may go either way).
-pub fn point_in_ring(p: Point, ring: &[Point]) -> bool {
-    let n = ring.len();
-    let mut inside = false;
-    for i in 0..n {
-        let (a, b) = (ring[i], ring[(i + 1) % n]);
-        if (a[1] > p[1]) != (b[1] > p[1]) {
-            let x = a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
-            if p[0] < x {
-                inside = !inside;
-            }
-        }
-    }
-    inside
-}
-
-/// Axis-aligned bounding box `[min_x, min_y, max_x, max_y]`, px.
-pub fn bounds(poly: &[Point]) -> [f64; 4] {
-    let mut b = [
-        f64::INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::NEG_INFINITY,
-    ];
-    for p in poly {
-        b[0] = b[0].min(p[0]);
-        b[1] = b[1].min(p[1]);
-        b[2] = b[2].max(p[0]);
-        b[3] = b[3].max(p[1]);
-    }
-    b
-}
-
-/// Rigid transform of a body-frame point by pose `(x, y, θ)`: `p + R(θ)·v`, px.
-pub fn transform_point(pose: [f64; 3], v: Point) -> Point {
+/// Rigid transform of a body-frame point by pose `(x, y, θ)`: `p + R(θ)·v`, px, summed as
+/// `(x + c·v_x) − s·v_y` rather than [`to_world`]'s `x + (c·v_x − s·v_y)`: the random goals
+/// and perception's fits were recorded with this rounding.
+pub fn transform_point(pose: Pose, v: Point) -> Point {
     let (s, c) = pose[2].sin_cos();
     [pose[0] + c * v[0] - s * v[1], pose[1] + s * v[0] + c * v[1]]
+}
+
+/// Origin pose of a body whose body-frame point `v` lies at world point `w` with angle
+/// `theta_rad`: `[w − R(θ)·v, θ]` (e.g. the pose from a centre-of-gravity position).
+#[inline]
+pub fn pose_from_point(w: Point, v: Point, theta_rad: f64) -> Pose {
+    let o = sub(w, rotate(v, theta_rad));
+    [o[0], o[1], theta_rad]
+}
+
+/// Applies a constant body twist `[v_x, v_y, ω]` for unit time: the exact screw motion
+/// (rotation about the twist's centre of rotation, or a straight translation) from `pose`.
+pub fn integrate_body_twist(pose: Pose, t: Pose) -> Pose {
+    let w = t[2];
+    let local = if w.abs() < 1e-9 {
+        [t[0], t[1]]
+    } else {
+        // ∫₀¹ R(w s) v ds = [sin w, −(1−cos w); 1−cos w, sin w] v / w.
+        let (s, c) = w.sin_cos();
+        [
+            (s * t[0] - (1.0 - c) * t[1]) / w,
+            ((1.0 - c) * t[0] + s * t[1]) / w,
+        ]
+    };
+    let d = rotate(local, pose[2]);
+    [pose[0] + d[0], pose[1] + d[1], pose[2] + w]
+}
+
+/// The body twist that takes `from` to `to` in unit time (inverse of [`integrate_body_twist`]).
+pub fn body_twist_between(from: Pose, to: Pose) -> Pose {
+    let w = wrap_angle(to[2] - from[2]);
+    let d = rotate([to[0] - from[0], to[1] - from[1]], -from[2]);
+    if w.abs() < 1e-9 {
+        return [d[0], d[1], w];
+    }
+    // Invert the 2×2 map of integrate_body_twist.
+    let (s, c) = w.sin_cos();
+    let (a, b) = (s / w, (1.0 - c) / w);
+    let det = a * a + b * b;
+    [(a * d[0] + b * d[1]) / det, (-b * d[0] + a * d[1]) / det, w]
 }
 
 #[cfg(test)]
@@ -270,22 +213,18 @@ mod tests {
     }
 
     #[test]
-    fn square_area_centroid_moment() {
-        let sq = [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]];
-        assert_eq!(signed_area(&sq), 4.0);
-        assert_eq!(centroid(&sq), [1.0, 1.0]);
-        // ∫(x²+y²) over [0,2]² = 2·(8/3·2) = 32/3.
-        assert!((polar_second_moment(&sq) - 32.0 / 3.0).abs() < 1e-12);
-        let rev: Vec<_> = sq.iter().rev().copied().collect();
-        assert!((polar_second_moment(&rev) - 32.0 / 3.0).abs() < 1e-12);
-    }
-
-    #[test]
-    fn clip_overlapping_squares() {
-        let a = [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]];
-        let b = [[1.0, 1.0], [3.0, 1.0], [3.0, 3.0], [1.0, 3.0]];
-        assert!((signed_area(&clip_convex(&a, &b)).abs() - 1.0).abs() < 1e-12);
-        let far = [[5.0, 5.0], [6.0, 5.0], [6.0, 6.0]];
-        assert!(signed_area(&clip_convex(&a, &far)).abs() < 1e-12);
+    fn twist_integration_round_trip() {
+        let from = [3.0, -2.0, 0.4];
+        for t in [[10.0, 2.0, 0.7], [5.0, -1.0, 0.0]] {
+            let to = integrate_body_twist(from, t);
+            let back = body_twist_between(from, to);
+            for k in 0..3 {
+                assert!((back[k] - t[k]).abs() < 1e-12, "{back:?} vs {t:?}");
+            }
+        }
+        assert_eq!(mod_two_pi(-0.5), std::f64::consts::TAU - 0.5);
+        assert_eq!(norm_hypot([3.0, 4.0]), 5.0);
+        let p = pose_from_point(to_world(from, [1.0, 2.0]), [1.0, 2.0], from[2]);
+        assert!((p[0] - from[0]).abs() < 1e-12 && (p[1] - from[1]).abs() < 1e-12);
     }
 }

@@ -1,12 +1,24 @@
 //! # pushbench-planar
 //!
 //! The planar pushing model that the world, every controller and perception share, so that a
-//! concept (a pose, a ring test, the PD pusher, the push mechanics) is written once and rounds
-//! the same everywhere. Plain data and free functions: no physics engine, no controller types,
-//! no knowledge of tasks or visibility. Depends on nothing of pushbench.
+//! concept (a pose, a ring test, a convex decomposition, the push mechanics, a Dubins word) is
+//! written once and rounds the same everywhere. Plain data and free functions (points, poses
+//! `[x px, y px, θ rad]`, convex pieces, centre of gravity, `I/m`): no physics engine, no
+//! controller types, no knowledge of tasks or visibility. Depends on nothing of pushbench.
 //!
-//! - [`geometry`]: 2-D vectors, SE(2) poses, polygon area, centroid, inertia, clipping.
+//! - [`geometry`]: 2-D vectors, angles and SE(2) poses (body twists included).
+//! - [`polygon`]: areas and moments, the even–odd ring test, segments, convex hull, convex
+//!   clipping, topology-preserving simplification and convex decomposition.
+//! - [`coverage`]: exact footprint overlap of two sets of convex pieces (the success metric).
+//! - [`symmetry`]: the poses in which a shape covers its own goal footprint (goal equivalents).
+//! - [`push_model`]: the quasi-static frictionless point push in closed form.
+//! - [`dubins`]: shortest Dubins words with separate left and right radii.
 //! - [`constants`]: the arena, walls, pusher radius, PD gains and timing of gym_pusht.
 
 pub mod constants;
+pub mod coverage;
+pub mod dubins;
 pub mod geometry;
+pub mod polygon;
+pub mod push_model;
+pub mod symmetry;

@@ -8,13 +8,13 @@ use crate::SimError;
 use crate::block::{BlockGeometry, tee};
 use crate::chipmunk::DebugDrawCall;
 use crate::chipmunk::pose_local_to_world;
-use crate::coverage::{overlap_area, pieces_area};
 use crate::geometry::{Point, transform_point};
 use crate::letters;
 use crate::pushes::{PushCounter, surface_gap};
 use crate::render::{DrawOp, Renderer, Rgb8Image, light_color};
 use crate::rng::NumpyRng;
 use crate::world::{PUSHER_RADIUS_PX, World};
+use pushbench_planar::coverage::{overlap_area, pieces_area};
 
 /// gym_pusht's goal pose `(256, 256, π/4)`: px, px, rad.
 pub const DEFAULT_GOAL: [f64; 3] = [256.0, 256.0, std::f64::consts::FRAC_PI_4];

@@ -24,3 +24,9 @@ pub enum SimError {
     #[error("{0}")]
     Invalid(String),
 }
+
+impl From<pushbench_planar::polygon::PolygonError> for SimError {
+    fn from(e: pushbench_planar::polygon::PolygonError) -> Self {
+        SimError::Geometry(e.to_string())
+    }
+}

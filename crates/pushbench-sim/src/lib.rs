@@ -10,7 +10,7 @@
 //! - [`geometry`]: re-export of `pushbench_planar::geometry`.
 //! - [`block`]: block geometry (gym_pusht's T, the alphabet letters) as plain data.
 //! - [`letters`]: DejaVu Sans capitals turned into block geometry.
-//! - [`coverage`]: exact footprint-overlap coverage.
+//! - [`coverage`]: re-export of `pushbench_planar::coverage` (exact footprint overlap).
 //! - [`world`]: the physics world (walls, pusher, block) and its step.
 //! - [`env`](mod@env): the gym-style environment: reset/step/observe/info.
 //! - [`pushes`]: the Schmitt-trigger push counter.
@@ -19,7 +19,6 @@
 
 pub mod block;
 pub mod chipmunk;
-pub mod coverage;
 pub mod env;
 pub mod error;
 pub mod letters;
@@ -30,5 +29,8 @@ pub mod spec;
 pub mod world;
 
 pub use error::SimError;
+/// Exact footprint-overlap coverage (re-exported from `pushbench_planar`: the world's success
+/// metric, which controllers use too).
+pub use pushbench_planar::coverage;
 /// The shared planar geometry (re-exported: the world's polygons are its plain data).
 pub use pushbench_planar::geometry;

@@ -4,7 +4,8 @@
 //! above [`EXIT_GAP_PX`] for [`EXIT_STEPS`] consecutive control steps. Counting here, from the
 //! ground truth, makes push counts independent of any controller's own bookkeeping.
 
-use crate::geometry::{Point, point_in_ring, segment_distance};
+use crate::geometry::Point;
+use pushbench_planar::polygon::{point_in_polygon, segment_distance};
 
 /// Gap below which contact starts, px.
 pub const ENTER_GAP_PX: f64 = 0.5;
@@ -62,8 +63,11 @@ pub fn signed_distance(exterior: &[Point], holes: &[Vec<Point>], p: Point) -> f6
             d = d.min(segment_distance(p, ring[i], ring[(i + 1) % n]));
         }
     }
-    let inside = point_in_ring(p, exterior) && !holes.iter().any(|h| point_in_ring(p, h));
-    if inside { -d } else { d }
+    if point_in_polygon(p, exterior, holes) {
+        -d
+    } else {
+        d
+    }
 }
 
 /// Surface gap between a disc of `radius_px` centred at `center` and the polygon, px

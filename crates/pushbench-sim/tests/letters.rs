@@ -1,11 +1,10 @@
 //! Push-Alphabet letter geometry: validity, holes, orientation, size, convex pieces, centre of
 //! mass, inertia and self-overlap, for all 26 capitals.
 
+use pushbench_planar::polygon::{bounds, centroid, clip_convex, polar_second_moment, signed_area};
 use pushbench_sim::SimError;
 use pushbench_sim::block::BlockGeometry;
-use pushbench_sim::geometry::{
-    Point, bounds, centroid, clip_convex, polar_second_moment, signed_area,
-};
+use pushbench_sim::geometry::Point;
 use pushbench_sim::letters::{
     LETTER_HEIGHT, LETTERS, SIMPLIFY_TOLERANCE, letter, letter_outline, letter_stats,
     letter_table_markdown, moment_from_boundary, moment_from_pieces,

@@ -6,11 +6,10 @@
 //! visibility graph of the start, the goal and the inflated hull's corners; corners outside
 //! the pusher's reachable box (walls) are dropped, so a route along a wall-side is refused.
 
-use pushbench_sim::geometry::Point;
-
-use super::geom::{add, dot, norm, scale, sub, to_world, unit};
 use super::pusher::{PusherModel, PusherState};
 use super::shape::BlockShape;
+use pushbench_planar::geometry::{Point, add, cross, dist, dot, norm, scale, sub, to_world, unit};
+use pushbench_planar::polygon::{closest_on_segment, point_in_ring, segment_segment_distance};
 
 /// Length of the end of a leg, at the block, that needs only the near clearance, px.
 pub const NEAR_LEG_PX: f64 = 25.0;
@@ -43,7 +42,7 @@ impl Obstacle {
             let t0 = unit(sub(v, prev));
             let t1 = unit(sub(next, v));
             // Positive signed area: outside is to the right; a convex corner turns left.
-            if super::geom::cross(t0, t1) <= 0.0 {
+            if cross(t0, t1) <= 0.0 {
                 continue;
             }
             let n0 = [t0[1], -t0[0]];
@@ -67,11 +66,10 @@ impl Obstacle {
         let n = self.outline.len();
         let mut d = f64::INFINITY;
         for i in 0..n {
-            d = d.min(
-                super::geom::closest_on_segment(p, self.outline[i], self.outline[(i + 1) % n]).0,
-            );
+            let (q, _) = closest_on_segment(p, self.outline[i], self.outline[(i + 1) % n]);
+            d = d.min(dist(p, q));
         }
-        if inside_ring(p, &self.outline) {
+        if point_in_ring(p, &self.outline) {
             0.0
         } else {
             d
@@ -89,11 +87,11 @@ impl Obstacle {
         let n = self.outline.len();
         for i in 0..n {
             let (c, d) = (self.outline[i], self.outline[(i + 1) % n]);
-            if segment_distance(a, b, c, d) < lim {
+            if segment_segment_distance(a, b, c, d) < lim {
                 return true;
             }
         }
-        inside_ring(a, &self.outline) || inside_ring(b, &self.outline)
+        point_in_ring(a, &self.outline) || point_in_ring(b, &self.outline)
     }
 
     /// Whether a path leg is blocked: the full clearance applies except within
@@ -126,37 +124,6 @@ impl Obstacle {
     pub fn contains(&self, p: Point) -> bool {
         self.distance(p) < self.near_px - 0.5
     }
-}
-
-fn inside_ring(p: Point, ring: &[Point]) -> bool {
-    let mut inside = false;
-    let n = ring.len();
-    for i in 0..n {
-        let a = ring[i];
-        let b = ring[(i + 1) % n];
-        if (a[1] > p[1]) != (b[1] > p[1]) {
-            let x = a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
-            if p[0] < x {
-                inside = !inside;
-            }
-        }
-    }
-    inside
-}
-
-/// Distance between segments `a`–`b` and `c`–`d`, px.
-fn segment_distance(a: Point, b: Point, c: Point, d: Point) -> f64 {
-    let cr = |o: Point, p: Point, q: Point| super::geom::cross(sub(p, o), sub(q, o));
-    let (d1, d2, d3, d4) = (cr(c, d, a), cr(c, d, b), cr(a, b, c), cr(a, b, d));
-    if ((d1 > 0.0) != (d2 > 0.0)) && ((d3 > 0.0) != (d4 > 0.0)) && d1 != 0.0 && d2 != 0.0 {
-        return 0.0;
-    }
-    let cs = super::geom::closest_on_segment;
-    cs(a, c, d)
-        .0
-        .min(cs(b, c, d).0)
-        .min(cs(c, a, b).0)
-        .min(cs(d, a, b).0)
 }
 
 /// Shortest path from `start` to `goal` around `obstacle`, with every node inside `bounds`

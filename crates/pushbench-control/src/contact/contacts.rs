@@ -6,13 +6,12 @@
 //! body frame) and its moment arm `τ = (c − cog) × n` varies linearly with `t`: at `τ = 0` the
 //! push goes through the centre of gravity (pure translation), `τ > 0` turns the block toward
 //! increasing angle, `τ < 0` the other way. A face whose arms take both signs is a Dubins car
-//! (see [`super::dubins`]); the others are one-way turning pushes.
+//! (see [`super::path`]); the others are one-way turning pushes.
 
-use pushbench_sim::geometry::Point;
+use pushbench_planar::geometry::{Point, add, cross, dot, scale, sub};
+use pushbench_planar::push_model::Inertia;
 
-use super::dubins::Radii;
-use super::geom::{add, cross, scale, sub};
-use super::model::BlockParams;
+use super::path::Radii;
 use super::shape::BlockShape;
 
 /// Clearance kept from the reachable ends of a face, px (the disc would roll onto the corner).
@@ -70,17 +69,17 @@ impl FaceContact {
 
     /// Offset along the face of a body-frame disc centre, px (unclamped).
     pub fn t_of(&self, center: Point) -> f64 {
-        super::geom::dot(sub(center, self.a), self.tangent)
+        dot(sub(center, self.a), self.tangent)
     }
 
     /// Distance of a body-frame disc centre from the face line, px.
     pub fn normal_distance(&self, center: Point) -> f64 {
-        super::geom::dot(sub(center, self.a), self.normal_out)
+        dot(sub(center, self.a), self.normal_out)
     }
 
     /// Turning radii of this face as a pushed car, keeping `margin_px` of moment arm in hand
     /// for feedback; `None` when the arms do not take both signs.
-    pub fn radii(&self, params: &BlockParams, margin_px: f64) -> Option<Radii> {
+    pub fn radii(&self, params: &Inertia, margin_px: f64) -> Option<Radii> {
         let (lo, hi) = self.tau_range();
         let (lo, hi) = (lo + margin_px, hi - margin_px);
         if lo >= -1.0 || hi <= 1.0 {
@@ -89,7 +88,7 @@ impl FaceContact {
         let k = params.inertia_ratio_px2;
         Some(Radii {
             left_px: k / hi,
-            right_px: k / lo,
+            right_px: -k / lo,
         })
     }
 
@@ -109,7 +108,7 @@ pub struct ContactLibrary {
 
 impl ContactLibrary {
     /// Builds the library for a shape, centre of gravity and disc radius.
-    pub fn new(shape: &BlockShape, params: &BlockParams, radius_px: f64) -> ContactLibrary {
+    pub fn new(shape: &BlockShape, params: &Inertia, radius_px: f64) -> ContactLibrary {
         let mut faces = Vec::new();
         for (i, f) in shape.faces.iter().enumerate() {
             if f.length_px < 2.0 * FACE_END_MARGIN_PX + 1.0 {
@@ -174,7 +173,7 @@ mod tests {
     fn tee_library() {
         let spec = TaskSpec::for_task(Task::PushT, Visibility::Full).unwrap();
         let shape = BlockShape::from_spec(spec.shape.as_ref().unwrap()).unwrap();
-        let params = BlockParams {
+        let params = Inertia {
             cog: [0.0, 45.0],
             inertia_ratio_px2: 3000.0,
         };

@@ -11,10 +11,10 @@
 
 use std::collections::VecDeque;
 
-use pushbench_sim::geometry::Point;
+use pushbench_planar::geometry::{Point, wrap_angle};
+use pushbench_planar::push_model::Inertia;
 
-use super::geom::wrap_angle;
-use super::model::{BlockParams, ModelState, QuasiStaticModel};
+use super::model::{ModelState, QuasiStaticModel};
 
 /// Samples kept (the most recent), steps.
 pub const MAX_SAMPLES: usize = 48;
@@ -58,15 +58,15 @@ impl Default for IdentifyConfig {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Identifier {
     samples: VecDeque<Sample>,
-    prior: BlockParams,
-    estimate: BlockParams,
+    prior: Inertia,
+    estimate: Inertia,
     cfg: IdentifyConfig,
     bounds: [f64; 4],
 }
 
 impl Identifier {
     /// Starts from `prior`; the centre of gravity is kept inside `bounds` (body frame, px).
-    pub fn new(prior: BlockParams, bounds: [f64; 4], cfg: IdentifyConfig) -> Identifier {
+    pub fn new(prior: Inertia, bounds: [f64; 4], cfg: IdentifyConfig) -> Identifier {
         Identifier {
             samples: VecDeque::with_capacity(MAX_SAMPLES),
             prior,
@@ -77,7 +77,7 @@ impl Identifier {
     }
 
     /// The current estimate.
-    pub fn estimate(&self) -> BlockParams {
+    pub fn estimate(&self) -> Inertia {
         self.estimate
     }
 
@@ -99,8 +99,8 @@ impl Identifier {
         self.samples.push_back(s);
     }
 
-    fn params_of(&self, p: [f64; 3]) -> BlockParams {
-        BlockParams {
+    fn params_of(&self, p: [f64; 3]) -> Inertia {
+        Inertia {
             cog: [p[0], p[1]],
             inertia_ratio_px2: p[2].exp(),
         }

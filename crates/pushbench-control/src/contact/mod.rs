@@ -8,12 +8,13 @@
 //! walls get in the way, or progress stalls. See `docs/contact.md`.
 //!
 //! Module map:
-//! - [`geom`]: vector and pose helpers.
 //! - [`shape`]: the block polygon, faces, hull, distances (from the spec).
 //! - [`pusher`]: the exact PD model of the kinematic pusher.
-//! - [`model`]: the quasi-static frictionless push model (and a Chipmunk-order replay).
+//! - [`model`]: a Chipmunk-order replay of the quasi-static push (the closed form is
+//!   `pushbench_planar::push_model`; vectors, polygons and Dubins words are
+//!   `pushbench_planar`'s too).
 //! - [`contacts`]: the contact library (face pushes through the CoG and offset pushes).
-//! - [`dubins`]: shortest forward paths of a pushed face with asymmetric turning radii.
+//! - [`path`]: the centre of gravity's path while a face is pushed (Dubins words).
 //! - [`approach`]: collision-free disc paths around the block and their tracking.
 //! - [`planner`]: choosing the face and path that reach the goal soonest.
 //! - [`phases`]: the plan → approach → push → replan state machine.
@@ -21,10 +22,9 @@
 
 pub mod approach;
 pub mod contacts;
-pub mod dubins;
-pub mod geom;
 pub mod identify;
 pub mod model;
+pub mod path;
 pub mod phases;
 pub mod planner;
 pub mod pusher;
@@ -32,14 +32,15 @@ pub mod shape;
 pub mod track;
 pub mod twin;
 
-use pushbench_sim::geometry::Point;
+use pushbench_planar::geometry::{Point, norm, sub, to_world};
+use pushbench_planar::polygon::bounds;
+use pushbench_planar::push_model::Inertia;
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
 use crate::{Action, ControlError, Controller, Observation};
 use contacts::ContactLibrary;
-use geom::to_world;
 use identify::{Identifier, IdentifyConfig, Sample};
-use model::{BlockParams, ModelState, QuasiStaticModel};
+use model::{ModelState, QuasiStaticModel};
 use phases::{Context, Phase, PhaseConfig, Stats};
 use planner::{Arena, PlannerConfig};
 use pusher::PusherModel;
@@ -122,7 +123,7 @@ impl ContactController {
     }
 
     /// The block parameters currently assumed (spec values or estimates).
-    pub fn params(&self) -> Option<BlockParams> {
+    pub fn params(&self) -> Option<Inertia> {
         self.episode.as_ref().map(|e| e.model.params)
     }
 }
@@ -160,7 +161,7 @@ impl Episode {
                 if m > 0.0 && i > 0.0 && c.iter().all(|v| v.is_finite()) =>
             {
                 (
-                    BlockParams {
+                    Inertia {
                         cog: c,
                         inertia_ratio_px2: i / m,
                     },
@@ -168,11 +169,11 @@ impl Episode {
                 )
             }
             _ => {
-                let prior = BlockParams {
+                let prior = Inertia {
                     cog: shape.area_centroid,
                     inertia_ratio_px2: shape.uniform_inertia_ratio_px2,
                 };
-                let b = pushbench_sim::geometry::bounds(&shape.exterior);
+                let b = bounds(&shape.exterior);
                 (
                     prior,
                     Some(Identifier::new(prior, b, IdentifyConfig::default())),
@@ -244,7 +245,7 @@ impl Episode {
                 };
                 s.pusher.v = self.model.pusher.velocity_after(start, *action);
             }
-            let err = geom::norm(geom::sub(
+            let err = norm(sub(
                 [predicted.pose[0], predicted.pose[1]],
                 [s.pose[0], s.pose[1]],
             ));
@@ -271,10 +272,7 @@ impl Episode {
         if !self.last_contact {
             return;
         }
-        let moved = geom::norm(geom::sub(
-            [s.pose[0], s.pose[1]],
-            [prev.pose[0], prev.pose[1]],
-        ));
+        let moved = norm(sub([s.pose[0], s.pose[1]], [prev.pose[0], prev.pose[1]]));
         let near_wall = |pose: [f64; 3]| {
             self.shape
                 .exterior

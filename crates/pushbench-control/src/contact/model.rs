@@ -5,18 +5,18 @@
 //! the pusher's, starting from a block at rest. For one frictionless contact with push
 //! direction `n` at `r` (relative to the centre of gravity) that is the minimum-norm twist in
 //! the mass metric: `v = λ·n/m`, `ω = λ·(r×n)/I`, `λ = u_n / (1/m + (r×n)²/I)`. Only the ratio
-//! `k = I/m` matters. [`push_arc`] integrates a push whose body-frame contact is held fixed
-//! (a circular arc of the block), and [`QuasiStaticModel::step`] replays one control step
+//! `k = I/m` matters. [`pushbench_planar::push_model::push_arc`] integrates a push whose
+//! body-frame contact is held fixed (a circular arc of the block), and [`QuasiStaticModel::step`] replays one control step
 //! substep by substep in Chipmunk's order (positions, contacts, velocities from the contact
 //! solve with its penetration bias), which the tests check against the real physics.
 
-use pushbench_sim::geometry::Point;
-
-use super::geom::{
-    add, closest_on_segment, cross, dot, norm, perp, rotate, scale, sub, to_body, to_world,
-};
 use super::pusher::{PusherModel, PusherState};
 use super::shape::BlockShape;
+use pushbench_planar::geometry::{
+    Point, add, cross, dist, dot, norm, perp, rotate, scale, sub, to_body, to_world,
+};
+use pushbench_planar::polygon::closest_on_segment;
+use pushbench_planar::push_model::Inertia;
 
 /// Chipmunk's collision slop (penetration left alone), px.
 pub const COLLISION_SLOP_PX: f64 = 0.1;
@@ -24,77 +24,6 @@ pub const COLLISION_SLOP_PX: f64 = 0.1;
 pub const COLLISION_BIAS: f64 = 0.001_797_010_299_914_43; // (1 − 0.1)^60
 /// Impulse-solver iterations per substep (Chipmunk's default).
 pub const SOLVER_ITERATIONS: usize = 10;
-
-/// What the quasi-static model needs to know about the block's mass distribution.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BlockParams {
-    /// Centre of gravity, body frame, px.
-    pub cog: Point,
-    /// Moment of inertia over mass, I/m, px² (mass itself cancels in a quasi-static push).
-    pub inertia_ratio_px2: f64,
-}
-
-/// The block's twist per px of pusher travel along the contact normal, body frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct UnitTwist {
-    /// Centre-of-gravity velocity, body frame, px per px of pusher travel.
-    pub v_cog: Point,
-    /// Angular velocity, rad per px of pusher travel.
-    pub omega_rad_per_px: f64,
-}
-
-/// Body twist of a frictionless push with body-frame push direction `normal` (unit, pointing
-/// into the block) at body-frame contact point `contact`: `(n, (r×n)/k) / (1 + (r×n)²/k)`.
-pub fn unit_push_twist(params: &BlockParams, contact: Point, normal: Point) -> UnitTwist {
-    let r = sub(contact, params.cog);
-    let torque_arm = cross(r, normal);
-    let k = params.inertia_ratio_px2;
-    let lambda = 1.0 / (1.0 + torque_arm * torque_arm / k);
-    UnitTwist {
-        v_cog: scale(normal, lambda),
-        omega_rad_per_px: lambda * torque_arm / k,
-    }
-}
-
-/// `sin(x)/x`, stable near zero.
-fn sinc(x: f64) -> f64 {
-    if x.abs() < 1e-6 {
-        1.0 - x * x / 6.0
-    } else {
-        x.sin() / x
-    }
-}
-
-/// The origin pose after moving the block by body twist `twist` for `travel` units, starting
-/// from origin pose `pose` (exact integration of a constant body twist: a circular arc).
-pub fn integrate_twist(
-    params: &BlockParams,
-    pose: [f64; 3],
-    twist: &UnitTwist,
-    travel: f64,
-) -> [f64; 3] {
-    let g0 = to_world(pose, params.cog);
-    let dtheta = twist.omega_rad_per_px * travel;
-    let mid = pose[2] + 0.5 * dtheta;
-    let chord = scale(rotate(twist.v_cog, mid), travel * sinc(0.5 * dtheta));
-    let g1 = add(g0, chord);
-    let theta1 = pose[2] + dtheta;
-    let o1 = sub(g1, rotate(params.cog, theta1));
-    [o1[0], o1[1], theta1]
-}
-
-/// The origin pose after a push of `travel_px` (pusher travel along the normal) with a fixed
-/// body-frame contact point and push direction.
-pub fn push_arc(
-    params: &BlockParams,
-    pose: [f64; 3],
-    contact: Point,
-    normal: Point,
-    travel_px: f64,
-) -> [f64; 3] {
-    let tw = unit_push_twist(params, contact, normal);
-    integrate_twist(params, pose, &tw, travel_px)
-}
 
 /// Full model state between control steps.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -143,7 +72,7 @@ pub struct QuasiStaticModel {
     /// Block geometry.
     pub shape: BlockShape,
     /// Block mass distribution (estimated when the spec withholds it).
-    pub params: BlockParams,
+    pub params: Inertia,
     /// Pusher drive.
     pub pusher: PusherModel,
 }
@@ -163,7 +92,8 @@ impl QuasiStaticModel {
                 max_sep = sep;
                 max_edge = e;
             }
-            let (d, q) = closest_on_segment(c, a, piece.vertices[(e + 1) % n]);
+            let (q, _) = closest_on_segment(c, a, piece.vertices[(e + 1) % n]);
+            let d = dist(c, q);
             if d < best.0 {
                 best = (d, q);
             }
@@ -193,7 +123,7 @@ impl QuasiStaticModel {
     /// [`QuasiStaticModel::step`] with other block parameters (for identification).
     pub fn step_with(
         &self,
-        params: &BlockParams,
+        params: &Inertia,
         s: &ModelState,
         action: Point,
     ) -> (ModelState, StepReport) {
@@ -300,53 +230,5 @@ impl QuasiStaticModel {
     /// Distance of a world point from the block's centre of gravity for a pose, px.
     pub fn distance_to_cog(&self, pose: [f64; 3], p: Point) -> f64 {
         norm(sub(p, to_world(pose, self.params.cog)))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn tee_params() -> BlockParams {
-        BlockParams {
-            cog: [0.0, 45.0],
-            inertia_ratio_px2: 3000.0,
-        }
-    }
-
-    #[test]
-    fn push_through_cog_does_not_rotate() {
-        let p = tee_params();
-        // Top face centre (0, 0), pushing +y: r = (0, −45) is parallel to n.
-        let tw = unit_push_twist(&p, [0.0, 0.0], [0.0, 1.0]);
-        assert_eq!(tw.omega_rad_per_px, 0.0);
-        assert!((tw.v_cog[1] - 1.0).abs() < 1e-12);
-        let pose = push_arc(&p, [100.0, 100.0, 0.3], [0.0, 0.0], [0.0, 1.0], 20.0);
-        assert!((pose[2] - 0.3).abs() < 1e-12);
-    }
-
-    #[test]
-    fn offset_pushes_rotate_opposite_ways() {
-        let p = tee_params();
-        // Top face, right of centre: r × n = x > 0 → θ increases.
-        let right = unit_push_twist(&p, [40.0, 0.0], [0.0, 1.0]);
-        let left = unit_push_twist(&p, [-40.0, 0.0], [0.0, 1.0]);
-        assert!(right.omega_rad_per_px > 0.0 && left.omega_rad_per_px < 0.0);
-        assert!((right.omega_rad_per_px + left.omega_rad_per_px).abs() < 1e-15);
-        // The offset push translates less per px of travel (part of the work turns the block).
-        assert!(right.v_cog[1] < 1.0);
-    }
-
-    #[test]
-    fn arc_keeps_contact_point_speed_along_normal() {
-        let p = tee_params();
-        let pose0 = [200.0, 200.0, 0.0];
-        let c = [30.0, 0.0];
-        let n = [0.0, 1.0];
-        let eps = 1e-4;
-        let pose1 = push_arc(&p, pose0, c, n, eps);
-        let moved = sub(to_world(pose1, c), to_world(pose0, c));
-        // The contact point advances along n by exactly the travel (to first order).
-        assert!((dot(moved, n) / eps - 1.0).abs() < 1e-3);
     }
 }

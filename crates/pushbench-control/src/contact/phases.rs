@@ -10,13 +10,16 @@
 
 use std::cell::Cell;
 
-use pushbench_sim::geometry::Point;
+use pushbench_planar::dubins::Arc;
+use pushbench_planar::geometry::{
+    Point, add, dot, norm, rotate, scale, sub, to_body, to_world, unit, wrap_angle,
+};
+use pushbench_planar::push_model::Inertia;
 
 use super::approach::{self, MotionLimits};
 use super::contacts::{ContactLibrary, FaceContact};
-use super::dubins::{self, CarPose};
-use super::geom::{add, norm, scale, sub, to_body, to_world, unit, wrap_angle};
 use super::model::{ModelState, QuasiStaticModel};
+use super::path::{CarPath, CarPose};
 use super::planner::{self, Arena, PlannerConfig};
 use super::shape::BlockShape;
 use super::track::{MAX_HORIZON, Problem, TrackWeights};
@@ -135,10 +138,10 @@ impl Phase {
             Phase::Hover { steps } => format!("hover #{steps}"),
             Phase::Push { face, plan, steps } => match plan {
                 Some(p) => format!(
-                    "push f{face} #{steps} s {:.0}/{:.0} w{}{}",
+                    "push f{face} #{steps} s {:.0}/{:.0} {}{}",
                     p.s_px,
                     p.path.length_px(),
-                    p.path.word,
+                    p.path.word_name(),
                     if p.staged { " staged" } else { "" }
                 ),
                 None => format!("push f{face} #{steps}"),
@@ -153,13 +156,13 @@ pub struct FollowPlan {
     /// Car pose the path starts from.
     pub start: CarPose,
     /// The path (ends at the goal).
-    pub path: dubins::CarPath,
+    pub path: CarPath,
     /// Progress along the path, px.
     pub s_px: f64,
     /// A staged push toward an intermediate pose (ends in a new plan, never at the goal).
     pub staged: bool,
     /// The block parameters the path was planned with (a new estimate replans it).
-    pub params: super::model::BlockParams,
+    pub params: Inertia,
     /// Consecutive push steps in which the block did not advance along the path.
     pub idle_steps: u32,
 }
@@ -360,7 +363,7 @@ fn last_resort(ctx: &Context, s: &ModelState) -> Phase {
     let towards = unit(sub([(b[0] + b[2]) / 2.0, (b[1] + b[3]) / 2.0], cog));
     let mut best: Option<(f64, usize, f64)> = None;
     for (i, f) in ctx.lib.faces.iter().enumerate() {
-        let align = super::geom::dot(super::geom::rotate(f.heading_body, s.pose[2]), towards);
+        let align = dot(rotate(f.heading_body, s.pose[2]), towards);
         if align <= 0.05 {
             continue;
         }
@@ -436,8 +439,7 @@ fn approach_step(
     let target = to_world(s.pose, face.disc_center(t_px, r, ctx.cfg.standoff_px));
     let p = s.pusher.p;
     let (tb, nd) = face_coords(face, s.pose, p);
-    let tangential =
-        super::geom::dot(s.pusher.v, super::geom::rotate(face.tangent, s.pose[2])).abs();
+    let tangential = dot(s.pusher.v, rotate(face.tangent, s.pose[2])).abs();
     let at_face = (tb - t_px).abs() < 2.0
         && nd > r - 1.5
         && nd < r + ctx.cfg.standoff_px + 1.5
@@ -446,19 +448,15 @@ fn approach_step(
         let plan = then_push_px.map(|len| {
             let k = ctx.model.params.inertia_ratio_px2;
             let tau = face.tau(t_px);
-            let radius = if tau.abs() > 1e-9 {
-                k / tau
-            } else {
-                f64::INFINITY
-            };
+            let curvature = if tau.abs() > 1e-9 { tau / k } else { 0.0 };
             FollowPlan {
                 start: planner::car_pose(&ctx.model.params, s.pose, face),
-                path: dubins::CarPath {
-                    segments: vec![dubins::Segment {
-                        radius_px: radius,
+                path: CarPath {
+                    arcs: vec![Arc {
+                        curvature_per_px: curvature,
                         length_px: len,
                     }],
-                    word: 6,
+                    word: None,
                 },
                 s_px: 0.0,
                 staged: true,
@@ -616,7 +614,7 @@ fn push_step(
     let slides_ahead = (t_at(plan.s_px) - t_now).abs() > 2.0
         || plan
             .path
-            .segments
+            .arcs
             .iter()
             .scan(0.0, |acc, seg| {
                 *acc += seg.length_px;
@@ -639,8 +637,8 @@ fn push_step(
     let mut t_refs = Vec::with_capacity(h);
     let (mut x, mut t) = (plan.s_px, t_now);
     // The disc cannot jump to full speed: ramp the reference up from its speed along the push.
-    let dir_now = super::geom::rotate(face.heading_body, s.pose[2]);
-    let v_push = super::geom::dot(s.pusher.v, dir_now).max(0.0);
+    let dir_now = rotate(face.heading_body, s.pose[2]);
+    let v_push = dot(s.pusher.v, dir_now).max(0.0);
     let arm = 1.0 + tau_now * tau_now / k;
     for i in 0..h {
         let ramp = (v_push + ctx.cfg.ramp_px_s_per_step * (i as f64 + 1.0)) * dt / arm;

@@ -3,14 +3,16 @@
 //! settles the last pixels), filtered by the walls and scored by the time it takes to get
 //! the disc there plus the time to push it through.
 
-use pushbench_sim::coverage::coverage;
-use pushbench_sim::geometry::Point;
+use pushbench_planar::coverage::coverage;
+use pushbench_planar::dubins::Arc;
+use pushbench_planar::geometry::{
+    Point, add, angle_of, dot, norm, rotate, scale, sub, to_body, to_world, unit,
+};
+use pushbench_planar::push_model::{Inertia, push_arc};
 
 use super::approach::{self, Obstacle};
 use super::contacts::{ContactLibrary, FaceContact};
-use super::dubins::{self, CarPath, CarPose, Segment};
-use super::geom::{angle_of, rotate, sub, to_world};
-use super::model::BlockParams;
+use super::path::{self, CarPath, CarPose};
 use super::shape::BlockShape;
 
 /// How far the disc may overlap a wall's inner face, px. The kinematic disc passes through
@@ -88,7 +90,7 @@ impl Arena {
 }
 
 /// The car pose of the block for a face: centre of gravity and push heading.
-pub fn car_pose(params: &BlockParams, pose: [f64; 3], face: &FaceContact) -> CarPose {
+pub fn car_pose(params: &Inertia, pose: [f64; 3], face: &FaceContact) -> CarPose {
     CarPose {
         p: to_world(pose, params.cog),
         heading_rad: pose[2] + angle_of(face.heading_body),
@@ -96,7 +98,7 @@ pub fn car_pose(params: &BlockParams, pose: [f64; 3], face: &FaceContact) -> Car
 }
 
 /// The block origin pose of a car pose for a face.
-pub fn block_pose(params: &BlockParams, car: CarPose, face: &FaceContact) -> [f64; 3] {
+pub fn block_pose(params: &Inertia, car: CarPose, face: &FaceContact) -> [f64; 3] {
     let theta = car.heading_rad - angle_of(face.heading_body);
     let o = sub(car.p, rotate(params.cog, theta));
     [o[0], o[1], theta]
@@ -127,7 +129,7 @@ pub fn pose_coverage(shape: &BlockShape, pose: [f64; 3], goal_pieces: &[Vec<Poin
 
 /// Every candidate path for one face from `pose` to `goal` (with lead-in), shortest first.
 pub fn face_paths(
-    params: &BlockParams,
+    params: &Inertia,
     face: &FaceContact,
     pose: [f64; 3],
     goal: [f64; 3],
@@ -138,12 +140,12 @@ pub fn face_paths(
     };
     let start = car_pose(params, pose, face);
     let end = car_pose(params, goal, face);
-    let pre = dubins::advance(end, 0.0, -cfg.lead_in_px);
-    let mut cands = dubins::candidates(start, pre, radii);
+    let pre = end.advanced(0.0, -cfg.lead_in_px);
+    let mut cands = path::candidates(start, pre, radii);
     cands.sort_by(|a, b| a.length_px().total_cmp(&b.length_px()));
     for c in &mut cands {
-        c.segments.push(Segment {
-            radius_px: f64::INFINITY,
+        c.arcs.push(Arc {
+            curvature_per_px: 0.0,
             length_px: cfg.lead_in_px,
         });
     }
@@ -154,7 +156,7 @@ pub fn face_paths(
 #[allow(clippy::too_many_arguments)]
 pub fn feasible_face_path(
     shape: &BlockShape,
-    params: &BlockParams,
+    params: &Inertia,
     face: &FaceContact,
     pose: [f64; 3],
     goal: [f64; 3],
@@ -169,7 +171,7 @@ pub fn feasible_face_path(
 /// Whether the block outline and the disc stay inside the walls along a plan.
 pub fn path_feasible(
     shape: &BlockShape,
-    params: &BlockParams,
+    params: &Inertia,
     face: &FaceContact,
     pose: [f64; 3],
     path: &CarPath,
@@ -203,7 +205,7 @@ pub fn path_feasible(
 /// Time to push along a path, s: pusher travel along the normal (1 + τ²/k per px of centre
 /// travel) over the push speed, plus sliding between segments.
 pub fn push_time_s(
-    params: &BlockParams,
+    params: &Inertia,
     face: &FaceContact,
     path: &CarPath,
     cfg: &PlannerConfig,
@@ -211,11 +213,11 @@ pub fn push_time_s(
     let k = params.inertia_ratio_px2;
     let mut t = 0.0;
     let mut prev_t: Option<f64> = None;
-    for seg in &path.segments {
+    for seg in &path.arcs {
         if seg.length_px <= 0.0 {
             continue;
         }
-        let tau = seg.curvature() * k;
+        let tau = seg.curvature_per_px * k;
         t += seg.length_px * (1.0 + tau * tau / k) / cfg.push_speed_px_s;
         let off = face.t_for_tau(tau);
         if let Some(p) = prev_t {
@@ -227,14 +229,14 @@ pub fn push_time_s(
 }
 
 /// The contact offset a path starts with (that of its first non-empty segment), px.
-pub fn start_offset(params: &BlockParams, face: &FaceContact, path: &CarPath) -> f64 {
+pub fn start_offset(params: &Inertia, face: &FaceContact, path: &CarPath) -> f64 {
     let k = params.inertia_ratio_px2;
     let seg = path
-        .segments
+        .arcs
         .iter()
         .find(|s| s.length_px > 1.0)
-        .or(path.segments.first());
-    face.t_for_tau(seg.map(|s| s.curvature() * k).unwrap_or(0.0))
+        .or(path.arcs.first());
+    face.t_for_tau(seg.map(|s| s.curvature_per_px * k).unwrap_or(0.0))
 }
 
 /// The obstacle the disc plans around for a block pose.
@@ -272,7 +274,7 @@ pub fn approach_route(
         return None;
     }
     // Already at the face: slide along it.
-    let body = super::geom::to_body(pose, pusher);
+    let body = to_body(pose, pusher);
     let nd = face.normal_distance(body);
     let tb = face.t_of(body);
     let r = arena.radius_px;
@@ -375,24 +377,21 @@ pub fn escape_point(
     pusher: Point,
     obstacle: &Obstacle,
 ) -> Point {
-    let body = super::geom::to_body(pose, pusher);
+    let body = to_body(pose, pusher);
     let (d, q) = shape.signed_distance(body);
     // Outside: straight away from the nearest boundary point; inside (the disc overlaps the
     // block deeply): toward it, the shortest way out.
     let mut dir = if d >= 0.0 {
-        super::geom::unit(sub(body, q))
+        unit(sub(body, q))
     } else {
-        super::geom::unit(sub(q, body))
+        unit(sub(q, body))
     };
     if dir == [0.0, 0.0] {
-        dir = super::geom::unit(sub(body, shape.area_centroid));
+        dir = unit(sub(body, shape.area_centroid));
     }
     let mut p = pusher;
     for i in 0..400 {
-        p = to_world(
-            pose,
-            super::geom::add(body, super::geom::scale(dir, 0.5 * i as f64)),
-        );
+        p = to_world(pose, add(body, scale(dir, 0.5 * i as f64)));
         if !obstacle.contains(p) {
             break;
         }
@@ -404,7 +403,7 @@ pub fn escape_point(
 #[allow(clippy::too_many_arguments)]
 pub fn choose(
     shape: &BlockShape,
-    params: &BlockParams,
+    params: &Inertia,
     lib: &ContactLibrary,
     pose: [f64; 3],
     goal: [f64; 3],
@@ -455,7 +454,7 @@ pub struct StagedPush {
 #[allow(clippy::too_many_arguments)]
 fn arc_feasible(
     shape: &BlockShape,
-    params: &BlockParams,
+    params: &Inertia,
     face: &FaceContact,
     pose: [f64; 3],
     t_px: f64,
@@ -472,7 +471,7 @@ fn arc_feasible(
         cfg.wall_margin_px
     };
     (1..=6).all(|i| {
-        let p = super::model::push_arc(
+        let p = push_arc(
             params,
             pose,
             c,
@@ -517,7 +516,7 @@ fn wall_clearance(shape: &BlockShape, pose: [f64; 3], arena: &Arena) -> f64 {
 #[allow(clippy::too_many_arguments)]
 pub fn staged(
     shape: &BlockShape,
-    params: &BlockParams,
+    params: &Inertia,
     lib: &ContactLibrary,
     pose: [f64; 3],
     goal: [f64; 3],
@@ -537,7 +536,7 @@ pub fn staged(
         (arena.inner[1] + arena.inner[3]) / 2.0,
     ];
     let g0 = to_world(pose, params.cog);
-    let towards = super::geom::unit(sub(centre, g0));
+    let towards = unit(sub(centre, g0));
     for (ai, a) in lib.faces.iter().enumerate() {
         let (lo, hi) = a.tau_range();
         let mut taus = vec![lo + cfg.tau_margin_px, hi - cfg.tau_margin_px];
@@ -549,7 +548,7 @@ pub fn staged(
             let target = to_world(pose, a.disc_center(t, r, 1.0));
             // Cheapest conceivable cost of reaching this contact.
             // (plus the second engagement, which every two-push plan pays).
-            let lb_app = super::geom::norm(sub(target, pusher)) / cfg.approach_speed_px_s
+            let lb_app = norm(sub(target, pusher)) / cfg.approach_speed_px_s
                 + 2.0 * cfg.engage_cost_s
                 + cfg.switch_cost_s;
             if lb_app >= bound_s.min(best.map(|b| b.cost_s).unwrap_or(f64::INFINITY)) {
@@ -574,7 +573,7 @@ pub fn staged(
                 });
                 let Some(d_app) = d_app else { break };
                 let first_s = d_app / cfg.approach_speed_px_s + cfg.engage_cost_s + push_s;
-                let p = super::model::push_arc(params, pose, a.point(t), a.heading_body, travel);
+                let p = push_arc(params, pose, a.point(t), a.heading_body, travel);
                 let disc_end = to_world(p, a.disc_center(t, r, 1.0));
                 let cand = StagedPush {
                     face: ai,
@@ -587,7 +586,7 @@ pub fn staged(
                 // clearance from the walls, less a little for time. (Absolute, not per
                 // second: per-second scoring favours many tiny pushes, a livelock.)
                 let g1 = to_world(p, params.cog);
-                let moved = super::geom::dot(sub(g1, g0), towards);
+                let moved = dot(sub(g1, g0), towards);
                 let dclear = wall_clearance(shape, p, arena) - here;
                 let gain = (room_deficit(g0, arena, shape) - room_deficit(g1, arena, shape))
                     + 0.3 * moved
@@ -620,8 +619,7 @@ pub fn staged(
                     let tb = start_offset(params, b, &path);
                     let rest_s =
                         cfg.engage_cost_s + cfg.switch_cost_s + push_time_s(params, b, &path, cfg);
-                    let straight =
-                        super::geom::norm(sub(to_world(p, b.disc_center(tb, r, 1.0)), disc_end));
+                    let straight = norm(sub(to_world(p, b.disc_center(tb, r, 1.0)), disc_end));
                     if first_s + straight / cfg.approach_speed_px_s + rest_s
                         >= limit.min(best.map(|bb| bb.cost_s).unwrap_or(f64::INFINITY))
                     {

@@ -4,11 +4,13 @@
 //! Everything here is derived from the task spec's `shape` (so it works under visibility
 //! `full` and `shape`); nothing is read from the simulator.
 
-use pushbench_sim::geometry::{Point, centroid, polar_second_moment, signed_area};
-use pushbench_sim::spec::ShapeSpec;
-
-use super::geom::{closest_on_segment, dot, norm, sub, unit};
 use crate::ControlError;
+use pushbench_planar::geometry::{Point, dist, dot, norm, sub, unit};
+use pushbench_planar::polygon::{
+    centroid, closest_on_segment, convex_hull, point_in_polygon, polar_second_moment, signed_area,
+    with_positive_area,
+};
+use pushbench_sim::spec::ShapeSpec;
 
 /// One edge of the block's outline, body frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -84,61 +86,6 @@ pub struct BlockShape {
     pub max_radius_px: f64,
 }
 
-fn oriented(poly: &[Point]) -> Vec<Point> {
-    if signed_area(poly) < 0.0 {
-        poly.iter().rev().copied().collect()
-    } else {
-        poly.to_vec()
-    }
-}
-
-/// Andrew's monotone chain; positive signed area.
-fn convex_hull(points: &[Point]) -> Vec<Point> {
-    let mut pts: Vec<Point> = points.to_vec();
-    pts.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
-    pts.dedup();
-    if pts.len() < 3 {
-        return pts;
-    }
-    let turn = |o: Point, a: Point, b: Point| {
-        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-    };
-    let mut lower: Vec<Point> = Vec::new();
-    for &p in &pts {
-        while lower.len() >= 2 && turn(lower[lower.len() - 2], lower[lower.len() - 1], p) <= 0.0 {
-            lower.pop();
-        }
-        lower.push(p);
-    }
-    let mut upper: Vec<Point> = Vec::new();
-    for &p in pts.iter().rev() {
-        while upper.len() >= 2 && turn(upper[upper.len() - 2], upper[upper.len() - 1], p) <= 0.0 {
-            upper.pop();
-        }
-        upper.push(p);
-    }
-    lower.pop();
-    upper.pop();
-    lower.extend(upper);
-    oriented(&lower)
-}
-
-fn ring_contains(ring: &[Point], p: Point) -> bool {
-    let mut inside = false;
-    let n = ring.len();
-    for i in 0..n {
-        let a = ring[i];
-        let b = ring[(i + 1) % n];
-        if (a[1] > p[1]) != (b[1] > p[1]) {
-            let x = a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
-            if p[0] < x {
-                inside = !inside;
-            }
-        }
-    }
-    inside
-}
-
 impl BlockShape {
     /// Builds the shape from the spec's polygon; rejects degenerate or non-finite input.
     pub fn from_spec(spec: &ShapeSpec) -> Result<BlockShape, ControlError> {
@@ -153,8 +100,8 @@ impl BlockShape {
                 "block pieces must be convex polygons of finite vertices".into(),
             ));
         }
-        let exterior = oriented(&spec.exterior);
-        let holes: Vec<Vec<Point>> = spec.holes.iter().map(|h| oriented(h)).collect();
+        let exterior = with_positive_area(&spec.exterior);
+        let holes: Vec<Vec<Point>> = spec.holes.iter().map(|h| with_positive_area(h)).collect();
         let faces: Vec<Face> = (0..exterior.len())
             .map(|i| Face::new(exterior[i], exterior[(i + 1) % exterior.len()]))
             .collect();
@@ -162,7 +109,7 @@ impl BlockShape {
             .pieces
             .iter()
             .map(|p| {
-                let vertices = oriented(p);
+                let vertices = with_positive_area(p);
                 let n = vertices.len();
                 let normals = (0..n)
                     .map(|i| {
@@ -215,14 +162,14 @@ impl BlockShape {
         for ring in std::iter::once(&self.exterior).chain(self.holes.iter()) {
             let n = ring.len();
             for i in 0..n {
-                let (d, q) = closest_on_segment(p, ring[i], ring[(i + 1) % n]);
+                let (q, _) = closest_on_segment(p, ring[i], ring[(i + 1) % n]);
+                let d = dist(p, q);
                 if d < best.0 {
                     best = (d, q);
                 }
             }
         }
-        let inside =
-            ring_contains(&self.exterior, p) && !self.holes.iter().any(|h| ring_contains(h, p));
+        let inside = point_in_polygon(p, &self.exterior, &self.holes);
         if inside { (-best.0, best.1) } else { best }
     }
 
@@ -242,7 +189,7 @@ impl BlockShape {
             let t = unit(sub(b, a));
             let nout = [t[1], -t[0]];
             outside = outside.max(dot(sub(p, a), nout));
-            edge = edge.min(closest_on_segment(p, a, b).0);
+            edge = edge.min(dist(p, closest_on_segment(p, a, b).0));
         }
         if outside > 0.0 { edge } else { outside }
     }

@@ -6,10 +6,9 @@
 //! horizon of three steps and a handful of iterations fit well inside a millisecond. Only the
 //! first action is sent; the rest warm-start the next step.
 
-use pushbench_sim::geometry::Point;
+use pushbench_planar::geometry::{Point, sub, to_body, to_world, wrap_angle};
 
 use super::contacts::FaceContact;
-use super::geom::{sub, to_body, to_world, wrap_angle};
 use super::model::{ModelState, QuasiStaticModel};
 
 /// Longest horizon, steps.

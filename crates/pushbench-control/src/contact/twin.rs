@@ -8,9 +8,9 @@ use pushbench_sim::chipmunk::{BodyId, Space};
 use pushbench_sim::geometry::Point;
 use pushbench_sim::world::WALLS;
 
-use super::model::BlockParams;
 use super::pusher::{PusherModel, PusherState};
 use super::shape::BlockShape;
+use pushbench_planar::push_model::Inertia;
 
 /// A Chipmunk space with walls, a kinematic pusher and the block.
 pub struct Twin {
@@ -24,7 +24,7 @@ impl Twin {
     /// Builds the twin world (walls of radius `wall_radius_px` at gym_pusht's positions).
     pub fn new(
         shape: &BlockShape,
-        params: &BlockParams,
+        params: &Inertia,
         pusher: PusherModel,
         wall_radius_px: f64,
     ) -> Twin {

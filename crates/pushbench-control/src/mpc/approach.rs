@@ -9,7 +9,8 @@
 //! pose. The last leg runs from the node next to the contact straight down the contact normal.
 
 use super::contacts::ContactSet;
-use super::geom::{Point, Polygon, add, dist, scale, to_world};
+use pushbench_planar::geometry::{Point, add, dist, scale, to_world};
+use pushbench_planar::polygon::Polygon;
 
 /// Clearance kept between the disc and the letter while approaching, px.
 pub const CLEARANCE_PX: f64 = 5.0;
@@ -74,7 +75,7 @@ pub fn safe_speed(
         let mut f = PathFollower::new(points.to_vec(), speed);
         let (mut pp, mut vv) = (p, v);
         let guard = f.length_px() - last_leg - 0.5;
-        let start_clear = polygon.signed_distance(super::geom::to_body(pose, p));
+        let start_clear = polygon.signed_distance(pushbench_planar::geometry::to_body(pose, p));
         for _ in 0..400 {
             if f.finished() {
                 return Some(speed);
@@ -83,7 +84,7 @@ pub fn safe_speed(
             let a = f.action(pp, vv, model, prm);
             if checking {
                 for q in model.substep_positions(pp, vv, a) {
-                    let d = polygon.signed_distance(super::geom::to_body(pose, q));
+                    let d = polygon.signed_distance(pushbench_planar::geometry::to_body(pose, q));
                     if d < (radius_px + 0.3).min(start_clear - 1.0) {
                         continue 'speeds;
                     }

@@ -4,11 +4,14 @@
 //! `shape` visibility level loses little: only the centre of gravity and the moment of
 //! Push-T's T differ from the uniform-density values, and [`super::identify`] estimates those.
 
-use super::geom::{Point, Polygon, add, dist, rotate, sub, to_world, wrap_angle};
-use pushbench_sim::coverage::{overlap_area, pieces_area};
-use pushbench_sim::geometry::{centroid, polar_second_moment, signed_area};
+use pushbench_planar::coverage::{overlap_area, pieces_area};
+use pushbench_planar::geometry::{Point, add, dist, sub, to_world, wrap_angle};
+use pushbench_planar::polygon::{Polygon, centroid, polar_second_moment, signed_area};
+use pushbench_planar::symmetry::{Equivalent, equivalent_pose, equivalents};
 
-/// Smallest self-coverage at which a rotation of the goal counts as equivalent.
+/// Smallest self-coverage at which a pose of the goal counts as equivalent (the MPC plans
+/// against the pose metric and finishes precisely, so a slightly looser value than the Dubins
+/// adapter's pays: see [`pushbench_planar::symmetry::equivalents`]).
 pub const SYMMETRY_COVERAGE: f64 = 0.94;
 
 /// The block's geometry and the numbers derived from it.
@@ -66,7 +69,7 @@ impl Block {
             rot_weight: 1.0,
             symmetries: Vec::new(),
         };
-        block.symmetries = block.find_symmetries();
+        block.symmetries = equivalents(&block.pieces, block.centroid, SYMMETRY_COVERAGE);
         block
     }
 
@@ -114,79 +117,6 @@ impl Block {
         }
         best
     }
-
-    /// Poses of the block that cover its own footprint at least [`SYMMETRY_COVERAGE`]:
-    /// local maxima of a 2° rotation scan about the centroid, each refined over a small
-    /// shift and rotation by coordinate descent (H, X, Z need a shift of a few px).
-    fn find_symmetries(&self) -> Vec<Equivalent> {
-        let goal = self.world_pieces([0.0, 0.0, 0.0]);
-        // Pose rotated by d about the centroid, then shifted by (dx, dy).
-        let pose_of = |d: f64, dx: f64, dy: f64| {
-            let o = sub(self.centroid, rotate(self.centroid, d));
-            [o[0] + dx, o[1] + dy, d]
-        };
-        let cov = |x: [f64; 3]| self.coverage(pose_of(x[2], x[0], x[1]), &goal);
-        let n = 180;
-        let step = std::f64::consts::TAU / n as f64;
-        let vals: Vec<f64> = (0..n).map(|i| cov([0.0, 0.0, i as f64 * step])).collect();
-        let mut out = vec![Equivalent {
-            offset: [0.0, 0.0, 0.0],
-            coverage: 1.0,
-        }];
-        for i in 1..n {
-            let (a, b, c) = (vals[i - 1], vals[i], vals[(i + 1) % n]);
-            let d0 = wrap_angle(i as f64 * step);
-            if !(b >= a && b >= c && b >= 0.5 && d0.abs() > 0.35) {
-                continue;
-            }
-            let mut x = [0.0, 0.0, d0];
-            let mut best = b;
-            for &(h, ha) in &[
-                (4.0, 0.02),
-                (2.0, 0.01),
-                (1.0, 0.005),
-                (0.5, 0.0025),
-                (0.25, 0.001),
-            ] {
-                let mut improved = true;
-                while improved {
-                    improved = false;
-                    for (k, delta) in [(0, h), (0, -h), (1, h), (1, -h), (2, ha), (2, -ha)] {
-                        let mut y = x;
-                        y[k] += delta;
-                        let v = cov(y);
-                        if v > best + 1e-12 {
-                            best = v;
-                            x = y;
-                            improved = true;
-                        }
-                    }
-                }
-            }
-            if best >= SYMMETRY_COVERAGE {
-                out.push(Equivalent {
-                    offset: pose_of(x[2], x[0], x[1]),
-                    coverage: best,
-                });
-            }
-        }
-        out
-    }
-}
-
-/// A pose, relative to the goal frame, in which the block nearly covers the goal footprint.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Equivalent {
-    /// Origin pose `[x px, y px, θ rad]` of the block with the goal at the identity pose.
-    pub offset: [f64; 3],
-    /// Best coverage reachable there, [0, 1].
-    pub coverage: f64,
-}
-
-/// The world pose of equivalent `e` for a goal at `goal`.
-pub fn equivalent_pose(goal: [f64; 3], e: &Equivalent) -> [f64; 3] {
-    let p = to_world(goal, [e.offset[0], e.offset[1]]);
-    [p[0], p[1], goal[2] + e.offset[2]]
 }
 
 #[cfg(test)]

@@ -6,8 +6,8 @@
 //! the mass-distribution estimate changes.
 
 use super::contacts::ContactSet;
-use super::geom::dot;
-use super::model::{Inertia, Twist, point_speed, twist};
+use pushbench_planar::geometry::dot;
+use pushbench_planar::push_model::{Inertia, PushTwist, point_speed, push_twist};
 
 /// Spacing of planning contacts along the disc-centre path, px.
 pub const PLAN_SPACING_PX: f64 = 5.0;
@@ -30,7 +30,7 @@ pub struct Candidate {
     /// Index into `ContactSet::all`.
     pub contact: usize,
     /// Its arc per px of CoG travel.
-    pub twist: Twist,
+    pub twist: PushTwist,
     /// Pusher travel per px of CoG travel.
     pub pusher_ratio: f64,
 }
@@ -68,7 +68,7 @@ pub fn select(contacts: &ContactSet, inertia: &Inertia, radius_px: f64) -> Vec<C
             continue;
         }
         last = Some((c.ring, c.s_px));
-        let tw = twist(c.point, c.normal, inertia);
+        let tw = push_twist(c.point, c.normal, inertia);
         out.push(Candidate {
             contact: i,
             twist: tw,
@@ -82,7 +82,7 @@ pub fn select(contacts: &ContactSet, inertia: &Inertia, radius_px: f64) -> Vec<C
 pub fn reweigh(cands: &mut [Candidate], contacts: &ContactSet, inertia: &Inertia) {
     for c in cands.iter_mut() {
         let k = contacts.all[c.contact];
-        c.twist = twist(k.point, k.normal, inertia);
+        c.twist = push_twist(k.point, k.normal, inertia);
         c.pusher_ratio = point_speed(k.center, inertia.cog, &c.twist);
     }
 }

@@ -8,7 +8,8 @@
 //! pusher can actually make. Samples are ordered along each ring, so neighbours are the
 //! places the pusher can slide to without leaving the surface.
 
-use super::geom::{Point, Polygon, add, closest_on_segment, cross, dot, norm, rotate, scale, sub};
+use pushbench_planar::geometry::{Point, add, cross, dot, norm, rotate, scale, sub};
+use pushbench_planar::polygon::{Polygon, closest_on_segment};
 
 /// Spacing of samples along the disc-centre path, px.
 pub const SAMPLE_SPACING_PX: f64 = 2.0;

@@ -4,20 +4,22 @@
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
 use super::approach::ApproachGraph;
-use super::body::{Block, equivalent_pose};
+use super::body::Block;
 use super::candidates::{self, Candidate};
 use super::contacts::ContactSet;
 use super::executor::{ExecParams, PathFollower, PushCtx, PushState, push_action};
-use super::geom::{Point, dist, rotate, sub, to_body};
 use super::identify::{InertiaId, PusherId};
-use super::model::Inertia;
-use super::planner::{Plan, PlanParams, Scene, convex_hull};
+use super::planner::{Plan, PlanParams, Scene};
 use super::pusher::{PusherModel, PusherTracker};
 use super::recovery::ProgressMonitor;
 use super::rollout::{GoalCheck, clamp_action};
 use super::sampler::SamplerCtx;
 use super::twin::TwinSpec;
 use crate::controller::{Action, ControlError, Controller, Observation};
+use pushbench_planar::geometry::{Point, dist, rotate, sub, to_body};
+use pushbench_planar::polygon::convex_hull;
+use pushbench_planar::push_model::Inertia;
+use pushbench_planar::symmetry::equivalent_pose;
 
 /// Twin control steps one `act` may simulate in all (plan verification plus escapes): a
 /// deterministic cap on planning time (a twin step costs 5–25 µs).
@@ -229,7 +231,7 @@ impl Episode {
         let block = Block::new(&shape.exterior, &shape.holes, &shape.pieces);
         let uniform = Inertia {
             cog: block.centroid,
-            rho2_px2: block.rho2_area_px2,
+            inertia_ratio_px2: block.rho2_area_px2,
         };
         // Uniform density is the prior; the spec's values win when given.
         let mass = spec
@@ -246,7 +248,7 @@ impl Episode {
             .unwrap_or(block.centroid);
         let inertia = Inertia {
             cog,
-            rho2_px2: moment / mass,
+            inertia_ratio_px2: moment / mass,
         };
         let (kp, kv) = spec.pd_gains.map(|g| (g[0], g[1])).unwrap_or((100.0, 20.0));
         let dt = spec.dt.unwrap_or(0.01);
@@ -476,7 +478,7 @@ impl Episode {
             self.inertia = est;
             candidates::reweigh(&mut self.cands, &self.contacts, &self.inertia);
             self.twin.cog = est.cog;
-            self.twin.moment = est.rho2_px2 * self.twin.mass;
+            self.twin.moment = est.inertia_ratio_px2 * self.twin.mass;
         }
     }
 

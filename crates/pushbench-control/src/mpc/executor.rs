@@ -10,9 +10,11 @@
 //! target. The same code drives the real environment and the twin rollouts.
 
 use super::contacts::ContactSet;
-use super::geom::{Point, add, dist, norm, scale, sub, to_world, unit};
-use super::model::{Inertia, Twist, advance, point_rate, point_speed, twist};
 use super::pusher::PusherModel;
+use pushbench_planar::geometry::{Point, add, dist, norm, scale, sub, to_world, unit};
+use pushbench_planar::push_model::{
+    Inertia, PushTwist, advance, point_rate, point_speed, push_twist,
+};
 
 /// Speed limits and gains of the executors.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -190,7 +192,7 @@ pub struct PushCtx<'a> {
 pub fn best_travel(
     ctx: &PushCtx<'_>,
     pose: [f64; 3],
-    tw: &Twist,
+    tw: &PushTwist,
     target: [f64; 3],
     max_px: f64,
 ) -> (f64, f64) {
@@ -233,8 +235,8 @@ pub fn push_action(
 ) -> Point {
     if let Some(last) = st.last_pose {
         let d = sub(
-            super::model::cog_world(pose, ctx.inertia.cog),
-            super::model::cog_world(last, ctx.inertia.cog),
+            to_world(pose, ctx.inertia.cog),
+            to_world(last, ctx.inertia.cog),
         );
         st.travelled_px += norm(d);
     }
@@ -251,7 +253,7 @@ pub fn push_action(
     }
     st.steps += 1;
     // Steering: the neighbouring contact (reachable by sliding) with the best single arc.
-    let mut tw = twist(c.point, c.normal, &ctx.inertia);
+    let mut tw = push_twist(c.point, c.normal, &ctx.inertia);
     let remaining = (st.planned_px * 1.5 - st.travelled_px).max(4.0) + 10.0;
     let (mut ell, mut d2) = best_travel(ctx, pose, &tw, st.target, remaining);
     if ctx.prm.steer {
@@ -264,7 +266,7 @@ pub fn push_action(
             if k == here || !clean || ctx.contacts.slide_length(here, k).is_none() {
                 continue;
             }
-            let twk = twist(ck.point, ck.normal, &ctx.inertia);
+            let twk = push_twist(ck.point, ck.normal, &ctx.inertia);
             let (lk, dk) = best_travel(ctx, pose, &twk, st.target, remaining);
             if dk < d2 - 0.25 {
                 st.contact = k;

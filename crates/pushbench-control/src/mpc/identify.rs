@@ -17,9 +17,9 @@
 //! torque arm `τ = (c − q) × n`. [`InertiaId`] accumulates these equations over clean
 //! single-contact steps (least squares, regularised toward the uniform-density prior).
 
-use super::geom::{Point, cross, dot, perp, rotate, sub};
-use super::model::Inertia;
 use super::pusher::PusherModel;
+use pushbench_planar::geometry::{Point, cross, dot, perp, rotate, sub};
+use pushbench_planar::push_model::Inertia;
 
 /// Replays actions through a candidate pusher model and fits its gains.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -202,7 +202,7 @@ impl InertiaId {
     /// Adds one control step in single contact: origin poses before and after, and the
     /// contact's body-frame point `q` and outward normal `n` during the step.
     pub fn add_step(&mut self, before: [f64; 3], after: [f64; 3], q: Point, n: Point) {
-        let dth = super::geom::wrap_angle(after[2] - before[2]);
+        let dth = pushbench_planar::geometry::wrap_angle(after[2] - before[2]);
         let mid = before[2] + 0.5 * dth;
         let d_o = rotate(sub([after[0], after[1]], [before[0], before[1]]), -mid);
         if dth.abs() < MIN_ROTATION_RAD || !d_o.iter().all(|v| v.is_finite()) {
@@ -272,7 +272,7 @@ impl InertiaId {
         }
         // ρ²: Δθ·ρ² = λ·τ, λ = −Δo·n − Δθ·(c × n), τ = (c − q) × n; prior-weighted.
         let w = PRIOR_WEIGHT;
-        let (mut num, mut den) = (w * self.prior.rho2_px2, w);
+        let (mut num, mut den) = (w * self.prior.inertia_ratio_px2, w);
         for (&(dth, n, q, d_o), &k) in self.rows.iter().zip(&keep) {
             if !k {
                 continue;
@@ -283,17 +283,17 @@ impl InertiaId {
             den += dth * dth;
         }
         let rho2 = num / den;
-        let shift = super::geom::dist(c, self.prior.cog);
+        let shift = pushbench_planar::geometry::dist(c, self.prior.cog);
         let plausible = rho2.is_finite()
-            && rho2 > 0.4 * self.prior.rho2_px2
-            && rho2 < 2.5 * self.prior.rho2_px2
+            && rho2 > 0.4 * self.prior.inertia_ratio_px2
+            && rho2 < 2.5 * self.prior.inertia_ratio_px2
             && shift <= MAX_COG_SHIFT_PX;
         if !plausible {
             return self.prior;
         }
         Inertia {
             cog: c,
-            rho2_px2: rho2,
+            inertia_ratio_px2: rho2,
         }
     }
 }
@@ -301,7 +301,7 @@ impl InertiaId {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mpc::model::{advance, twist};
+    use pushbench_planar::push_model::{advance, push_twist};
 
     #[test]
     fn pusher_gains_recovered_from_a_wrong_prior() {
@@ -331,11 +331,11 @@ mod tests {
     fn cog_and_rho2_recovered_from_model_pushes() {
         let truth = Inertia {
             cog: [0.0, 45.0],
-            rho2_px2: 3000.0,
+            inertia_ratio_px2: 3000.0,
         };
         let prior = Inertia {
             cog: [0.0, 40.7],
-            rho2_px2: 1932.0,
+            inertia_ratio_px2: 1932.0,
         };
         let mut id = InertiaId::new(prior);
         // Pushes on several faces of a T-like block, small steps of the exact arc.
@@ -347,7 +347,7 @@ mod tests {
         ];
         let mut pose = [200.0, 200.0, 0.3];
         for (q, n) in contacts {
-            let tw = twist(q, n, &truth);
+            let tw = push_twist(q, n, &truth);
             for _ in 0..10 {
                 let next = advance(pose, truth.cog, &tw, 3.0);
                 id.add_step(pose, next, q, n);
@@ -359,6 +359,6 @@ mod tests {
             (est.cog[0] - 0.0).abs() < 0.3 && (est.cog[1] - 45.0).abs() < 0.3,
             "{est:?}"
         );
-        assert!((est.rho2_px2 - 3000.0).abs() < 60.0, "{est:?}");
+        assert!((est.inertia_ratio_px2 - 3000.0).abs() < 60.0, "{est:?}");
     }
 }

@@ -11,12 +11,13 @@
 //! controller, which picks the winner from what the twin predicts.
 
 use super::approach::{ApproachGraph, Sources, in_arena};
-use super::body::{Block, equivalent_pose};
+use super::body::Block;
 use super::candidates::Candidate;
 use super::contacts::ContactSet;
 use super::executor::ExecParams;
-use super::geom::{Point, to_world, wrap_angle};
-use super::model::{Inertia, advance};
+use pushbench_planar::geometry::{Point, to_world, wrap_angle};
+use pushbench_planar::push_model::{Inertia, advance};
+use pushbench_planar::symmetry::equivalent_pose;
 
 /// Tunables of the search and of its cost model.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,37 +105,6 @@ pub struct Scene<'a> {
     pub exec: &'a ExecParams,
     /// Search parameters.
     pub prm: &'a PlanParams,
-}
-
-/// Convex hull of a point set (Andrew's monotone chain), px.
-pub fn convex_hull(points: &[Point]) -> Vec<Point> {
-    let mut p: Vec<Point> = points.to_vec();
-    p.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
-    p.dedup();
-    if p.len() < 3 {
-        return p;
-    }
-    let cross = |o: Point, a: Point, b: Point| {
-        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-    };
-    let mut lower: Vec<Point> = Vec::new();
-    for &q in &p {
-        while lower.len() >= 2 && cross(lower[lower.len() - 2], lower[lower.len() - 1], q) <= 0.0 {
-            lower.pop();
-        }
-        lower.push(q);
-    }
-    let mut upper: Vec<Point> = Vec::new();
-    for &q in p.iter().rev() {
-        while upper.len() >= 2 && cross(upper[upper.len() - 2], upper[upper.len() - 1], q) <= 0.0 {
-            upper.pop();
-        }
-        upper.push(q);
-    }
-    lower.pop();
-    upper.pop();
-    lower.extend(upper);
-    lower
 }
 
 /// Whether the block at `pose` keeps `margin_px` from the walls (hull vertices checked).
@@ -319,7 +289,7 @@ impl Scene<'_> {
     ) {
         let prm = self.prm;
         let cog = self.inertia.cog;
-        let g0 = super::model::cog_world(start, cog);
+        let g0 = to_world(start, cog);
         let th0 = start[2];
         let (s0, c0) = th0.sin_cos();
         let lo = super::ARENA_INNER_PX[0] + prm.wall_margin_px;

@@ -7,7 +7,7 @@
 //! without observing it, and (2) invert the map: pick the action that puts the pusher where
 //! it should be at the end of the step ("dead-beat" tracking), which removes the PD lag.
 
-use super::geom::Point;
+use pushbench_planar::geometry::Point;
 
 /// PD gains and timing of the pusher.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -10,7 +10,8 @@
 //! prevented at the source: the planner never plans a block pose closer than 2 px to a wall
 //! and only picks contacts whose pusher position lies inside the arena.
 
-use super::geom::{Point, Polygon, add, dist, scale, sub, to_body, to_world, unit};
+use pushbench_planar::geometry::{Point, add, dist, scale, sub, to_body, to_world, unit};
+use pushbench_planar::polygon::Polygon;
 
 /// Pushes without progress that count as a livelock.
 pub const LIVELOCK_PUSHES: usize = 3;

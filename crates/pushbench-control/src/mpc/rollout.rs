@@ -7,9 +7,9 @@
 
 use super::body::Block;
 use super::executor::{PathFollower, PushCtx, PushState, push_action};
-use super::geom::{Point, dist};
 use super::pusher::PusherModel;
 use super::twin::{Twin, TwinSpec};
+use pushbench_planar::geometry::{Point, dist};
 
 /// How a rollout should check for success.
 pub struct GoalCheck<'a> {

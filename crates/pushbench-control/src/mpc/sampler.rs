@@ -10,10 +10,10 @@
 
 use super::body::Block;
 use super::executor::{ExecParams, PathFollower};
-use super::geom::{Point, add, dist, scale};
 use super::pusher::PusherModel;
 use super::rollout::{GoalCheck, clamp_action};
 use super::twin::{Twin, TwinSpec};
+use pushbench_planar::geometry::{Point, add, dist, scale};
 
 /// Pusher speed of a sweep, px/step.
 pub const SWEEP_SPEED_PX: f64 = 7.0;
@@ -130,7 +130,10 @@ pub fn search(
     let mut rng = SplitMix::new(seed ^ 0x5EED_5A3F);
     // Distribution over (dx1, dy1, dx2, dy2): first leg toward the block's centroid.
     let c = ctx.block.centroid_world(pose);
-    let toward = scale(super::geom::unit(super::geom::sub(c, p)), 30.0);
+    let toward = scale(
+        pushbench_planar::geometry::unit(pushbench_planar::geometry::sub(c, p)),
+        30.0,
+    );
     let mut mean = [toward[0], toward[1], toward[0], toward[1]];
     let mut sd = [40.0, 40.0, 40.0, 40.0];
     let mut best: Option<(f64, Sweep)> = None;

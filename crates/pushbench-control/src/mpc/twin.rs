@@ -7,8 +7,8 @@
 //! A fresh twin is built per rollout (≈15 µs), so no stale contact cache or leftover angular
 //! velocity leaks from one rollout into the next and rollouts are deterministic.
 
-use super::geom::Point;
 use super::pusher::PusherModel;
+use pushbench_planar::geometry::Point;
 use pushbench_sim::chipmunk::{BodyId, Space};
 
 /// Wall segments of the arena `(a, b)`, px, radius [`WALL_RADIUS_PX`] (gym_pusht's order).

@@ -1,7 +1,9 @@
-//! Polygons from fraction images and back: marching squares, Douglas–Peucker, nesting, and
-//! an ear-clipping triangulation for convex pieces. Used by shape recovery.
+//! Polygons from fraction images: marching squares, straight-edged outlines from staircase
+//! contours, and nesting rings into regions. Used by shape recovery; simplification and
+//! convex pieces are `pushbench_planar::polygon`'s (the letters' own).
 
-use pushbench_sim::geometry::{Point, signed_area};
+use pushbench_planar::geometry::{Point, dist};
+use pushbench_planar::polygon::{douglas_peucker, point_in_ring, signed_area, simplify_ring};
 
 /// Closed iso-contours of `field` (row-major, `w × h`, pixel centres at integer coordinates)
 /// at `level`, in image coordinates. The field is treated as below `level` outside the image,
@@ -186,83 +188,6 @@ fn contours(
     rings
 }
 
-/// Perpendicular distance of `p` from the line through `a` and `b`.
-fn line_dist(p: Point, a: Point, b: Point) -> f64 {
-    let d = [b[0] - a[0], b[1] - a[1]];
-    let l = d[0].hypot(d[1]);
-    if l < 1e-12 {
-        return (p[0] - a[0]).hypot(p[1] - a[1]);
-    }
-    ((p[0] - a[0]) * d[1] - (p[1] - a[1]) * d[0]).abs() / l
-}
-
-fn dp(points: &[Point], tol: f64, out: &mut Vec<Point>) {
-    let n = points.len();
-    if n < 3 {
-        out.extend_from_slice(&points[..n.saturating_sub(1)]);
-        return;
-    }
-    let (a, b) = (points[0], points[n - 1]);
-    let (mut worst, mut at) = (0.0, 0);
-    for (i, &p) in points.iter().enumerate().take(n - 1).skip(1) {
-        let d = line_dist(p, a, b);
-        if d > worst {
-            worst = d;
-            at = i;
-        }
-    }
-    if worst > tol {
-        dp(&points[..=at], tol, out);
-        dp(&points[at..], tol, out);
-    } else {
-        out.push(a);
-    }
-}
-
-/// Douglas–Peucker simplification of a closed ring to within `tol` (px), split at the two
-/// mutually farthest vertices.
-pub fn simplify_ring(ring: &[Point], tol: f64) -> Vec<Point> {
-    let n = ring.len();
-    if n < 4 {
-        return ring.to_vec();
-    }
-    let far = (1..n)
-        .max_by(|&i, &j| {
-            let di = (ring[i][0] - ring[0][0]).hypot(ring[i][1] - ring[0][1]);
-            let dj = (ring[j][0] - ring[0][0]).hypot(ring[j][1] - ring[0][1]);
-            di.total_cmp(&dj)
-        })
-        .unwrap_or(n / 2);
-    let mut first: Vec<Point> = ring[..=far].to_vec();
-    let mut second: Vec<Point> = ring[far..].to_vec();
-    second.push(ring[0]);
-    let mut out = Vec::new();
-    dp(&first, tol, &mut out);
-    dp(&second, tol, &mut out);
-    first.clear();
-    if out.len() < 3 { ring.to_vec() } else { out }
-}
-
-fn dp_indices(points: &[Point], lo: usize, hi: usize, tol: f64, out: &mut Vec<usize>) {
-    if hi <= lo + 1 {
-        return;
-    }
-    let (a, b) = (points[lo], points[hi]);
-    let (mut worst, mut at) = (0.0, lo);
-    for (i, &p) in points.iter().enumerate().take(hi).skip(lo + 1) {
-        let d = line_dist(p, a, b);
-        if d > worst {
-            worst = d;
-            at = i;
-        }
-    }
-    if worst > tol {
-        dp_indices(points, lo, at, tol, out);
-        out.push(at);
-        dp_indices(points, at, hi, tol, out);
-    }
-}
-
 /// Total-least-squares line through points: (centroid, unit direction).
 fn fit_line(points: &[Point]) -> (Point, Point) {
     let n = points.len().max(1) as f64;
@@ -282,8 +207,9 @@ fn fit_line(points: &[Point]) -> (Point, Point) {
 }
 
 /// A staircase-free polygon from a fine contour: Douglas–Peucker at `tol` picks the
-/// corners, then every edge is replaced by the least-squares line through the contour points
-/// it stands for and the corners become the intersections of neighbouring lines.
+/// corners ([`douglas_peucker`]), then every edge is replaced by the least-squares line
+/// through the contour points it stands for and the corners become the intersections of
+/// neighbouring lines.
 ///
 /// Why: a contour of a 96-px frame zigzags along slanted edges (pure pixels leave the edge
 /// anywhere in a 5-px gap); plain simplification keeps the zigzag's extremes, the line fit
@@ -293,46 +219,33 @@ pub fn regularize_ring(ring: &[Point], tol: f64) -> Vec<Point> {
     if n < 6 {
         return ring.to_vec();
     }
-    // Start at the vertex farthest from the first one so that it is a corner.
-    let start = (1..n)
-        .max_by(|&i, &j| {
-            let di = (ring[i][0] - ring[0][0]).hypot(ring[i][1] - ring[0][1]);
-            let dj = (ring[j][0] - ring[0][0]).hypot(ring[j][1] - ring[0][1]);
-            di.total_cmp(&dj)
-        })
-        .unwrap_or(0);
-    let pts: Vec<Point> = (0..=n).map(|k| ring[(start + k) % n]).collect();
-    let far = (1..n)
-        .max_by(|&i, &j| {
-            let di = (pts[i][0] - pts[0][0]).hypot(pts[i][1] - pts[0][1]);
-            let dj = (pts[j][0] - pts[0][0]).hypot(pts[j][1] - pts[0][1]);
-            di.total_cmp(&dj)
-        })
-        .unwrap_or(n / 2);
-    let mut idx = vec![0];
-    dp_indices(&pts, 0, far, tol, &mut idx);
-    idx.push(far);
-    dp_indices(&pts, far, n, tol, &mut idx);
+    let idx: Vec<usize> = douglas_peucker(ring, tol)
+        .iter()
+        .enumerate()
+        .filter(|(_, k)| **k)
+        .map(|(i, _)| i)
+        .collect();
     let m = idx.len();
     if m < 3 {
         return simplify_ring(ring, tol);
     }
-    let lines: Vec<(Point, Point)> = (0..m)
-        .map(|k| {
-            let (a, b) = (idx[k], if k + 1 < m { idx[k + 1] } else { n });
-            fit_line(&pts[a..=b])
-        })
-        .collect();
+    // The contour points from corner k to corner k + 1 (cyclic, both ends included).
+    let run = |k: usize| -> Vec<Point> {
+        let (a, b) = (idx[k], idx[(k + 1) % m]);
+        let len = (b + n - a) % n;
+        (0..=len).map(|j| ring[(a + j) % n]).collect()
+    };
+    let lines: Vec<(Point, Point)> = (0..m).map(|k| fit_line(&run(k))).collect();
     let mut out = Vec::with_capacity(m);
     for k in 0..m {
-        let corner = pts[idx[k]];
+        let corner = ring[idx[k]];
         let (p1, d1) = lines[(k + m - 1) % m];
         let (p2, d2) = lines[k];
         let det = d1[0] * d2[1] - d1[1] * d2[0];
         let v = if det.abs() > 0.15 {
             let t = ((p2[0] - p1[0]) * d2[1] - (p2[1] - p1[1]) * d2[0]) / det;
             let x = [p1[0] + t * d1[0], p1[1] + t * d1[1]];
-            if (x[0] - corner[0]).hypot(x[1] - corner[1]) < 3.0 * tol {
+            if dist(x, corner) < 3.0 * tol {
                 x
             } else {
                 corner
@@ -347,24 +260,6 @@ pub fn regularize_ring(ring: &[Point], tol: f64) -> Vec<Point> {
     out
 }
 
-/// Whether `p` lies inside `ring` (even-odd).
-pub fn ring_contains(ring: &[Point], p: Point) -> bool {
-    let mut inside = false;
-    let n = ring.len();
-    let mut j = n - 1;
-    for i in 0..n {
-        let (a, b) = (ring[i], ring[j]);
-        if (a[1] > p[1]) != (b[1] > p[1]) {
-            let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
-            if p[0] < x {
-                inside = !inside;
-            }
-        }
-        j = i;
-    }
-    inside
-}
-
 /// The largest ring as the exterior and the rings inside it (above `min_area`) as holes.
 pub fn nest(rings: Vec<Vec<Point>>, min_area: f64) -> Option<(Vec<Point>, Vec<Vec<Point>>)> {
     let mut rings: Vec<(f64, Vec<Point>)> = rings
@@ -376,7 +271,7 @@ pub fn nest(rings: Vec<Vec<Point>>, min_area: f64) -> Option<(Vec<Point>, Vec<Ve
     let mut it = rings.into_iter();
     let (_, exterior) = it.next()?;
     let holes = it
-        .filter(|(_, r)| ring_contains(&exterior, r[0]))
+        .filter(|(_, r)| point_in_ring(r[0], &exterior))
         .map(|(_, r)| r)
         .collect();
     Some((exterior, holes))
@@ -398,7 +293,7 @@ pub fn nest_all(rings: Vec<Vec<Point>>, min_area: f64) -> Vec<(Vec<Point>, Vec<V
             rings
                 .iter()
                 .enumerate()
-                .filter(|(j, (a, o))| *j != i && *a > rings[i].0 && ring_contains(o, r[0]))
+                .filter(|(j, (a, o))| *j != i && *a > rings[i].0 && point_in_ring(r[0], o))
                 .count()
         })
         .collect();
@@ -416,7 +311,7 @@ pub fn nest_all(rings: Vec<Vec<Point>>, min_area: f64) -> Vec<(Vec<Point>, Vec<V
             if let Some(k) = outer_idx
                 .iter()
                 .enumerate()
-                .filter(|(_, o)| ring_contains(&rings[**o].1, r[0]))
+                .filter(|(_, o)| point_in_ring(r[0], &rings[**o].1))
                 .min_by(|a, b| rings[*a.1].0.total_cmp(&rings[*b.1].0))
                 .map(|(k, _)| k)
             {
@@ -425,190 +320,6 @@ pub fn nest_all(rings: Vec<Vec<Point>>, min_area: f64) -> Vec<(Vec<Point>, Vec<V
         }
     }
     out
-}
-
-/// `ring` with the orientation of positive signed area.
-pub fn positive(mut ring: Vec<Point>) -> Vec<Point> {
-    if signed_area(&ring) < 0.0 {
-        ring.reverse();
-    }
-    ring
-}
-
-fn cross(o: Point, a: Point, b: Point) -> f64 {
-    (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-}
-
-fn in_triangle(p: Point, a: Point, b: Point, c: Point) -> bool {
-    cross(a, b, p) >= 0.0 && cross(b, c, p) >= 0.0 && cross(c, a, p) >= 0.0
-}
-
-/// Convex pieces (triangles) of a polygon with holes: the holes are bridged into the exterior
-/// (each from its rightmost vertex to a visible exterior vertex), then ears are clipped.
-pub fn triangulate(exterior: &[Point], holes: &[Vec<Point>]) -> Vec<Vec<Point>> {
-    let mut poly = positive(exterior.to_vec());
-    let mut hs: Vec<Vec<Point>> = holes
-        .iter()
-        .map(|h| {
-            let mut h = positive(h.clone());
-            h.reverse();
-            h
-        })
-        .collect();
-    // Bridge holes in order of their rightmost x, largest first.
-    hs.sort_by(|a, b| {
-        let ax = a.iter().map(|p| p[0]).fold(f64::NEG_INFINITY, f64::max);
-        let bx = b.iter().map(|p| p[0]).fold(f64::NEG_INFINITY, f64::max);
-        bx.total_cmp(&ax)
-    });
-    for h in hs {
-        let (hi, hp) = h
-            .iter()
-            .copied()
-            .enumerate()
-            .max_by(|a, b| a.1[0].total_cmp(&b.1[0]))
-            .unwrap_or((0, h[0]));
-        // The nearest polygon vertex whose bridge crosses no edge.
-        let mut best: Option<(f64, usize)> = None;
-        for (i, &v) in poly.iter().enumerate() {
-            let d = (v[0] - hp[0]).hypot(v[1] - hp[1]);
-            if best.is_some_and(|(bd, _)| bd <= d) {
-                continue;
-            }
-            let blocked = segments_cross_any(hp, v, &poly) || segments_cross_any(hp, v, &h);
-            if !blocked {
-                best = Some((d, i));
-            }
-        }
-        let Some((_, pi)) = best else { continue };
-        let mut merged = Vec::with_capacity(poly.len() + h.len() + 2);
-        merged.extend_from_slice(&poly[..=pi]);
-        for k in 0..=h.len() {
-            merged.push(h[(hi + k) % h.len()]);
-        }
-        merged.push(poly[pi]);
-        merged.extend_from_slice(&poly[pi + 1..]);
-        poly = merged;
-    }
-    // Ear clipping.
-    let mut idx: Vec<usize> = (0..poly.len()).collect();
-    let mut tris = Vec::new();
-    let mut guard = 0;
-    while idx.len() > 3 && guard < 10 * poly.len() * poly.len() + 100 {
-        guard += 1;
-        let n = idx.len();
-        let mut clipped = false;
-        for k in 0..n {
-            let (ia, ib, ic) = (idx[(k + n - 1) % n], idx[k], idx[(k + 1) % n]);
-            let (a, b, c) = (poly[ia], poly[ib], poly[ic]);
-            if cross(a, b, c) <= 1e-9 {
-                continue;
-            }
-            let blocked = idx.iter().any(|&j| {
-                j != ia
-                    && j != ib
-                    && j != ic
-                    && poly[j] != a
-                    && poly[j] != b
-                    && poly[j] != c
-                    && in_triangle(poly[j], a, b, c)
-            });
-            if blocked {
-                continue;
-            }
-            tris.push(vec![a, b, c]);
-            idx.remove(k);
-            clipped = true;
-            break;
-        }
-        if !clipped {
-            // Degenerate remainder (collinear runs): drop the flattest vertex.
-            let n = idx.len();
-            let k = (0..n)
-                .min_by(|&i, &j| {
-                    let f = |k: usize| {
-                        cross(
-                            poly[idx[(k + n - 1) % n]],
-                            poly[idx[k]],
-                            poly[idx[(k + 1) % n]],
-                        )
-                        .abs()
-                    };
-                    f(i).total_cmp(&f(j))
-                })
-                .unwrap_or(0);
-            idx.remove(k);
-        }
-    }
-    if idx.len() == 3 {
-        let t = vec![poly[idx[0]], poly[idx[1]], poly[idx[2]]];
-        if cross(t[0], t[1], t[2]).abs() > 1e-9 {
-            tris.push(t);
-        }
-    }
-    tris
-}
-
-fn is_convex(poly: &[Point]) -> bool {
-    let n = poly.len();
-    (0..n).all(|i| cross(poly[i], poly[(i + 1) % n], poly[(i + 2) % n]) >= -1e-9)
-}
-
-/// Hertel–Mehlhorn: merges neighbouring convex pieces (counter-clockwise in the positive
-/// orientation, sharing an edge) while their union stays convex, so a triangulation becomes
-/// a few convex pieces (the T's two boxes rather than a dozen triangles).
-pub fn merge_convex(mut pieces: Vec<Vec<Point>>) -> Vec<Vec<Point>> {
-    loop {
-        let mut merged = false;
-        'outer: for i in 0..pieces.len() {
-            for j in i + 1..pieces.len() {
-                if let Some(u) = union_if_convex(&pieces[i], &pieces[j]) {
-                    pieces[i] = u;
-                    pieces.swap_remove(j);
-                    merged = true;
-                    break 'outer;
-                }
-            }
-        }
-        if !merged {
-            return pieces;
-        }
-    }
-}
-
-fn union_if_convex(a: &[Point], b: &[Point]) -> Option<Vec<Point>> {
-    let (na, nb) = (a.len(), b.len());
-    for i in 0..na {
-        let (p, q) = (a[i], a[(i + 1) % na]);
-        for j in 0..nb {
-            // The shared edge runs the other way round in the neighbour.
-            if b[j] == q && b[(j + 1) % nb] == p {
-                let mut u = Vec::with_capacity(na + nb - 2);
-                for k in 0..na {
-                    u.push(a[(i + 1 + k) % na]);
-                }
-                // a from q round to p, then b after p round to before q.
-                for k in 2..nb {
-                    u.push(b[(j + k) % nb]);
-                }
-                return is_convex(&u).then_some(u);
-            }
-        }
-    }
-    None
-}
-
-fn segments_cross(a: Point, b: Point, c: Point, d: Point) -> bool {
-    let d1 = cross(c, d, a);
-    let d2 = cross(c, d, b);
-    let d3 = cross(a, b, c);
-    let d4 = cross(a, b, d);
-    ((d1 > 1e-9 && d2 < -1e-9) || (d1 < -1e-9 && d2 > 1e-9))
-        && ((d3 > 1e-9 && d4 < -1e-9) || (d3 < -1e-9 && d4 > 1e-9))
-}
-
-fn segments_cross_any(a: Point, b: Point, ring: &[Point]) -> bool {
-    (0..ring.len()).any(|i| segments_cross(a, b, ring[i], ring[(i + 1) % ring.len()]))
 }
 
 #[cfg(test)]
@@ -632,41 +343,17 @@ mod tests {
     }
 
     #[test]
-    fn triangulates_a_square_with_a_hole() {
-        let ext = vec![[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]];
-        let hole = vec![[3.0, 3.0], [7.0, 3.0], [7.0, 7.0], [3.0, 7.0]];
-        let tris = triangulate(&ext, std::slice::from_ref(&hole));
-        let area: f64 = tris.iter().map(|t| signed_area(t).abs()).sum();
-        assert!((area - 84.0).abs() < 1e-6, "{area}");
-    }
-
-    #[test]
-    fn merges_a_triangulated_tee_into_boxes() {
-        let tee = vec![
-            [-60.0, 0.0],
-            [60.0, 0.0],
-            [60.0, 30.0],
-            [15.0, 30.0],
-            [15.0, 120.0],
-            [-15.0, 120.0],
-            [-15.0, 30.0],
-            [-60.0, 30.0],
-        ];
-        let tris = triangulate(&tee, &[]);
-        let pieces = merge_convex(tris);
-        let area: f64 = pieces.iter().map(|t| signed_area(t).abs()).sum();
-        assert!((area - 6300.0).abs() < 1e-6, "{area}");
-        assert!(pieces.len() <= 3, "{} pieces", pieces.len());
-    }
-
-    #[test]
-    fn simplifies_collinear_points() {
-        let ring: Vec<Point> = (0..10)
-            .map(|i| [i as f64, 0.0])
-            .chain((0..10).map(|i| [9.0, i as f64]))
-            .chain((0..10).map(|i| [9.0 - i as f64, 9.0]))
-            .chain((0..10).map(|i| [0.0, 9.0 - i as f64]))
+    fn regularizes_a_staircase_square() {
+        // A 40 × 40 square whose top edge zigzags by ±0.5 px.
+        let mut ring: Vec<Point> = (0..=40)
+            .map(|i| [i as f64, if i % 2 == 0 { 0.0 } else { 0.5 }])
             .collect();
-        assert!(simplify_ring(&ring, 0.1).len() <= 8);
+        ring.extend((1..=40).map(|i| [40.0, i as f64]));
+        ring.extend((1..40).map(|i| [40.0 - i as f64, 40.0]));
+        ring.extend((0..40).map(|i| [0.0, 40.0 - i as f64]));
+        let out = regularize_ring(&ring, 1.0);
+        assert_eq!(out.len(), 4, "{out:?}");
+        let area = signed_area(&out).abs();
+        assert!((area - 40.0 * 39.75).abs() < 15.0, "{area}");
     }
 }

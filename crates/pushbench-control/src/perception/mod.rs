@@ -149,9 +149,10 @@ impl Perception {
         self.recovered.as_ref()
     }
 
-    /// The recovered shape as a spec shape (for controllers that need a polygon).
-    pub fn recovered_shape_spec(&self) -> Option<ShapeSpec> {
-        self.recovered.as_ref().map(|r| r.shape_spec())
+    /// The recovered shape as a spec shape (for controllers that need a polygon); `None`
+    /// when no shape was recovered (visibility other than `blind`, or before the first frame).
+    pub fn recovered_shape_spec(&self) -> Result<Option<ShapeSpec>, ControlError> {
+        self.recovered.as_ref().map(|r| r.shape_spec()).transpose()
     }
 
     /// The pusher radius in use, px.

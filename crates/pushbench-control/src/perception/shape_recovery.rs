@@ -16,15 +16,16 @@
 
 use std::sync::Arc;
 
-use pushbench_sim::geometry::{Point, signed_area};
+use pushbench_planar::geometry::Point;
+use pushbench_planar::polygon::{
+    convex_pieces, signed_area, simplify_ring, simplify_rings, with_negative_area,
+    with_positive_area,
+};
 use pushbench_sim::spec::ShapeSpec;
 
 use super::calibrate::wall_distance;
 use super::calibrate::{Camera, to_body};
-use super::contour::{
-    fraction_contours, iso_contours, merge_convex, nest, nest_all, positive, regularize_ring,
-    simplify_ring, triangulate,
-};
+use super::contour::{fraction_contours, iso_contours, nest, nest_all, regularize_ring};
 use super::fit::{Appearance, FitProblem, to_world};
 use super::goal::goal_occluders;
 use super::palette::{
@@ -62,25 +63,31 @@ pub struct RecoveredShape {
 }
 
 impl RecoveredShape {
-    /// The recovered polygon as a spec shape for a controller: simplified like the letters
-    /// themselves (Douglas–Peucker at [`SPEC_SIMPLIFY_PX`], so faces are few and long), and
-    /// cut into convex pieces (triangulation merged by Hertel–Mehlhorn).
-    pub fn shape_spec(&self) -> ShapeSpec {
-        let simple = |r: &[Point]| positive(simplify_ring(r, SPEC_SIMPLIFY_PX));
-        let exterior = simple(&self.template.exterior);
-        let holes: Vec<Vec<Point>> = self
-            .template
-            .holes
-            .iter()
-            .map(|h| simple(h))
-            .filter(|h| h.len() >= 3 && signed_area(h).abs() > 20.0)
+    /// The recovered polygon as a spec shape for a controller, made as the letters themselves
+    /// are: simplified by the topology-preserving Douglas–Peucker at [`SPEC_SIMPLIFY_PX`] (so
+    /// faces are few and long), small holes dropped, and cut into convex pieces (earcut merged
+    /// by Hertel–Mehlhorn). Fails only on an outline that crosses itself.
+    pub fn shape_spec(&self) -> Result<ShapeSpec, ControlError> {
+        let t = &self.template;
+        let rings: Vec<Vec<Point>> = std::iter::once(with_positive_area(&t.exterior))
+            .chain(t.holes.iter().map(|h| with_negative_area(h)))
             .collect();
-        let pieces = merge_convex(triangulate(&exterior, &holes));
-        ShapeSpec {
+        let invalid = |e: pushbench_planar::polygon::PolygonError| {
+            ControlError::Perception(format!("recovered outline: {e}"))
+        };
+        let mut simple = simplify_rings(&rings, SPEC_SIMPLIFY_PX).map_err(invalid)?;
+        let holes: Vec<Vec<Point>> = simple
+            .split_off(1)
+            .into_iter()
+            .filter(|h| signed_area(h).abs() > 20.0)
+            .collect();
+        let exterior = simple.swap_remove(0);
+        let pieces = convex_pieces(&exterior, &holes).map_err(invalid)?;
+        Ok(ShapeSpec {
             exterior,
             holes,
             pieces,
-        }
+        })
     }
 }
 
@@ -154,7 +161,7 @@ pub fn recover(
     let (ext, holes) = nest(eroded, 50.0)
         .ok_or_else(|| ControlError::Perception("shape recovery: the block is too thin".into()))?;
     // Provisional body frame: the outline's area centroid, world axes.
-    let straight = |r: Vec<Point>| positive(regularize_ring(&r, REGULARIZE_PX));
+    let straight = |r: Vec<Point>| with_positive_area(&regularize_ring(&r, REGULARIZE_PX));
     let provisional = ShapeTemplate::new(
         straight(ext),
         holes.into_iter().map(straight).collect(),
@@ -301,7 +308,7 @@ pub fn recover(
 /// in pieces: a block the pusher cuts in two, a goal the block lies across. Rings are lightly
 /// simplified (0.2 px) first.
 fn region_templates(rings: Vec<Vec<Point>>, min_area_px2: f64) -> Vec<ShapeTemplate> {
-    let fine = |r: Vec<Point>| positive(simplify_ring(&r, 0.2));
+    let fine = |r: Vec<Point>| with_positive_area(&simplify_ring(&r, 0.2));
     nest_all(rings, min_area_px2)
         .into_iter()
         .filter_map(|(e, h)| {
@@ -479,7 +486,7 @@ impl ShapeEvidence {
             .collect();
         let (ext, holes) = nest(rings, 20.0)
             .ok_or_else(|| ControlError::Perception("shape evidence: no outline".into()))?;
-        let fine = |r: Vec<Point>| positive(simplify_ring(&r, 0.2));
+        let fine = |r: Vec<Point>| with_positive_area(&simplify_ring(&r, 0.2));
         let painted = ShapeTemplate::new(fine(ext), holes.into_iter().map(fine).collect(), &[])?;
         let eroded: Vec<f32> = (0..self.nx * self.ny)
             .map(|k| (-(painted.sd(cell(k)) + BLOCK_REACH_PX)) as f32)
@@ -490,7 +497,8 @@ impl ShapeEvidence {
             .collect();
         let (ext, holes) = nest(rings, 50.0)
             .ok_or_else(|| ControlError::Perception("shape evidence: too thin".into()))?;
-        let simple = |r: Vec<Point>| positive(regularize_ring(&r, REGULARIZE_EVIDENCE_PX));
+        let simple =
+            |r: Vec<Point>| with_positive_area(&regularize_ring(&r, REGULARIZE_EVIDENCE_PX));
         let exterior = simple(ext);
         let holes: Vec<Vec<Point>> = holes
             .into_iter()

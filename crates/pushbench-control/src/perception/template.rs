@@ -11,10 +11,10 @@ use std::collections::HashMap;
 use std::hash::{Hash, Hasher};
 use std::sync::{Arc, Mutex, OnceLock};
 
-use pushbench_sim::geometry::{Point, centroid, signed_area};
+use pushbench_planar::geometry::{Point, dist};
+use pushbench_planar::polygon::{centroid, closest_on_segment, point_in_polygon, signed_area};
 use pushbench_sim::spec::TaskSpec;
 
-use super::contour::ring_contains;
 use crate::ControlError;
 
 /// Raster cell size, px: fine enough that bilinear lookups of the distance are exact to
@@ -86,16 +86,7 @@ fn rings_segments(exterior: &[Point], holes: &[Vec<Point>]) -> Vec<Segment> {
 }
 
 fn seg_dist(p: Point, s: &Segment) -> f64 {
-    let [a, b] = *s;
-    let d = [b[0] - a[0], b[1] - a[1]];
-    let l2 = d[0] * d[0] + d[1] * d[1];
-    let t = if l2 > 0.0 {
-        (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let q = [a[0] + t * d[0] - p[0], a[1] + t * d[1] - p[1]];
-    (q[0] * q[0] + q[1] * q[1]).sqrt()
+    dist(p, closest_on_segment(p, s[0], s[1]).0)
 }
 
 impl ShapeTemplate {
@@ -382,8 +373,11 @@ pub fn exact_sd(exterior: &[Point], holes: &[Vec<Point>], p: Point) -> f64 {
         .iter()
         .map(|s| seg_dist(p, s))
         .fold(f64::INFINITY, f64::min);
-    let inside = ring_contains(exterior, p) && !holes.iter().any(|h| ring_contains(h, p));
-    if inside { -d } else { d }
+    if point_in_polygon(p, exterior, holes) {
+        -d
+    } else {
+        d
+    }
 }
 
 /// Per-cell distance to the nearest segment, clamped at [`MARGIN_PX`]: each segment only

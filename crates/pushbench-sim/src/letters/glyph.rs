@@ -5,7 +5,9 @@
 //! all practical purposes and every later step works on straight segments only.
 
 use crate::SimError;
-use crate::geometry::{Point, bounds};
+use crate::geometry::Point;
+use pushbench_planar::geometry::norm_hypot;
+use pushbench_planar::polygon::bounds;
 use ttf_parser::{Face, OutlineBuilder};
 
 /// Largest distance allowed between a curve and its flattening chord, px at final size.
@@ -68,10 +70,6 @@ impl OutlineBuilder for Collector {
     fn close(&mut self) {}
 }
 
-fn norm(v: Point) -> f64 {
-    v[0].hypot(v[1])
-}
-
 /// `a - 2b + c`, the (half) second difference that bounds a Bézier's curvature.
 fn second_difference(a: Point, b: Point, c: Point) -> Point {
     [a[0] - 2.0 * b[0] + c[0], a[1] - 2.0 * b[1] + c[1]]
@@ -102,7 +100,7 @@ fn flatten(contour: &Contour, tol: f64) -> Vec<Point> {
             }
             Segment::Quad(p1, p2) => {
                 // B''(t) = 2·(p0 − 2p1 + p2).
-                let n = steps(2.0 * norm(second_difference(p0, p1, p2)), tol);
+                let n = steps(2.0 * norm_hypot(second_difference(p0, p1, p2)), tol);
                 for k in 1..=n {
                     let t = k as f64 / n as f64;
                     let u = 1.0 - t;
@@ -115,8 +113,8 @@ fn flatten(contour: &Contour, tol: f64) -> Vec<Point> {
             }
             Segment::Cubic(p1, p2, p3) => {
                 // B''(t) = 6·((1−t)(p0 − 2p1 + p2) + t(p1 − 2p2 + p3)).
-                let m =
-                    norm(second_difference(p0, p1, p2)).max(norm(second_difference(p1, p2, p3)));
+                let m = norm_hypot(second_difference(p0, p1, p2))
+                    .max(norm_hypot(second_difference(p1, p2, p3)));
                 let n = steps(6.0 * m, tol);
                 for k in 1..=n {
                     let t = k as f64 / n as f64;
@@ -202,14 +200,7 @@ mod tests {
     fn distance_to_ring(p: Point, ring: &[Point]) -> f64 {
         let n = ring.len();
         (0..n)
-            .map(|i| {
-                let (a, b) = (ring[i], ring[(i + 1) % n]);
-                let d = [b[0] - a[0], b[1] - a[1]];
-                let t = (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1])
-                    / (d[0] * d[0] + d[1] * d[1]))
-                    .clamp(0.0, 1.0);
-                (p[0] - a[0] - t * d[0]).hypot(p[1] - a[1] - t * d[1])
-            })
+            .map(|i| pushbench_planar::polygon::segment_distance(p, ring[i], ring[(i + 1) % n]))
             .fold(f64::INFINITY, f64::min)
     }
 

@@ -10,14 +10,16 @@
 //!
 //! Letters are built on first use and cached for the life of the process.
 
-mod decompose;
 mod glyph;
-mod poly;
-mod simplify;
 
 use crate::SimError;
 use crate::block::BlockGeometry;
-use crate::geometry::{Point, bounds, centroid, polar_second_moment, signed_area};
+use crate::geometry::Point;
+use pushbench_planar::polygon::{
+    area_with_holes, bounds, centroid, centroid_with_holes, convex_pieces, point_in_ring,
+    polar_moment_with_holes, polar_second_moment, signed_area, simplify_rings, with_negative_area,
+    with_positive_area,
+};
 use std::sync::OnceLock;
 
 pub use glyph::FLATTEN_TOLERANCE_PX;
@@ -110,7 +112,7 @@ pub fn letter_stats(ch: char) -> Result<LetterStats, SimError> {
     let g = letter(ch)?;
     Ok(LetterStats {
         letter: ch,
-        area_px2: poly::area_with_holes(&g.exterior, &g.holes),
+        area_px2: area_with_holes(&g.exterior, &g.holes),
         holes: g.holes.len(),
         pieces: g.pieces.len(),
         vertices: g.exterior.len() + g.holes.iter().map(Vec::len).sum::<usize>(),
@@ -170,8 +172,7 @@ pub fn moment_from_boundary(g: &BlockGeometry) -> f64 {
     };
     let exterior = shift(&g.exterior);
     let holes: Vec<Vec<Point>> = g.holes.iter().map(|h| shift(h)).collect();
-    g.mass / poly::area_with_holes(&exterior, &holes)
-        * poly::polar_moment_with_holes(&exterior, &holes)
+    g.mass / area_with_holes(&exterior, &holes) * polar_moment_with_holes(&exterior, &holes)
 }
 
 /// Translates every ring by `-c`.
@@ -189,7 +190,7 @@ fn build(ch: char) -> Result<Built, SimError> {
     let depth: Vec<usize> = (0..rings.len())
         .map(|i| {
             (0..rings.len())
-                .filter(|&j| j != i && crate::geometry::point_in_ring(rings[i][0], &rings[j]))
+                .filter(|&j| j != i && point_in_ring(rings[i][0], &rings[j]))
                 .count()
         })
         .collect();
@@ -201,16 +202,10 @@ fn build(ch: char) -> Result<Built, SimError> {
             depth.iter().max().copied().unwrap_or(0)
         )));
     }
-    let orient = |mut r: Vec<Point>, positive: bool| {
-        if (signed_area(&r) > 0.0) != positive {
-            r.reverse();
-        }
-        r
-    };
-    let mut fine = vec![orient(rings[outers[0]].clone(), true)];
+    let mut fine = vec![with_positive_area(&rings[outers[0]])];
     let mut holes: Vec<Vec<Point>> = (0..rings.len())
         .filter(|&i| depth[i] == 1)
-        .map(|i| orient(rings[i].clone(), false))
+        .map(|i| with_negative_area(&rings[i]))
         .collect();
     holes.sort_by(|a, b| {
         let (ca, cb) = (centroid(a), centroid(b));
@@ -218,19 +213,19 @@ fn build(ch: char) -> Result<Built, SimError> {
     });
     fine.extend(holes);
 
-    let mut simple = simplify::simplify_rings(&fine, SIMPLIFY_TOLERANCE)?;
+    let mut simple = simplify_rings(&fine, SIMPLIFY_TOLERANCE)?;
     // Origin at the area centroid of the final polygon; a second pass removes the rounding
     // left by the first.
     let mut offset = [0.0, 0.0];
     for _ in 0..2 {
-        let c = poly::centroid_with_holes(&simple[0], &simple[1..]);
+        let c = centroid_with_holes(&simple[0], &simple[1..]);
         simple = shifted(&simple, c);
         offset = [offset[0] + c[0], offset[1] + c[1]];
     }
     let fine = shifted(&fine, offset);
     let exterior = simple[0].clone();
     let holes = simple[1..].to_vec();
-    let pieces = decompose::convex_pieces(&exterior, &holes)?;
+    let pieces = convex_pieces(&exterior, &holes)?;
     let mut geometry = BlockGeometry {
         name: ch.to_string(),
         exterior,

@@ -14,8 +14,8 @@ use std::collections::BinaryHeap;
 use pushbench_sim::geometry::Point;
 
 use super::shape::BlockShape;
-use crate::dubins::algorithm::limit_surface::cross;
-use crate::dubins::algorithm::se2::{Pose, norm, sub, to_body, to_world};
+use pushbench_planar::geometry::cross;
+use pushbench_planar::geometry::{Pose, norm_hypot, sub, to_body, to_world};
 
 /// Gap a touching pusher first backs away to, px.
 const RETREAT_PX: f64 = 4.0;
@@ -109,7 +109,7 @@ impl<'a> ApproachPlanner<'a> {
             .min(clear_px)
             .max(touch_px + 0.5);
         let source = nodes.len() - 1;
-        let ext = &shape.exterior;
+        let ext = shape.exterior();
         let n = ext.len();
         let inside = |p: Point| {
             p[0] >= bounds[0] && p[0] <= bounds[2] && p[1] >= bounds[1] && p[1] <= bounds[3]
@@ -159,7 +159,7 @@ impl<'a> ApproachPlanner<'a> {
         let n = self.nodes.len();
         self.dist[0] = 0.0;
         for i in 1..=source {
-            self.dist[i] = self.dist[i - 1] + norm(sub(self.nodes[i], self.nodes[i - 1]));
+            self.dist[i] = self.dist[i - 1] + norm_hypot(sub(self.nodes[i], self.nodes[i - 1]));
             self.prev[i] = i - 1;
         }
         let mut done = vec![false; n];
@@ -177,7 +177,7 @@ impl<'a> ApproachPlanner<'a> {
                 .skip(source + 1)
                 .filter(|(_, d)| !**d)
             {
-                let nd = d + norm(sub(self.nodes[v], self.nodes[u]));
+                let nd = d + norm_hypot(sub(self.nodes[v], self.nodes[u]));
                 let clear = if u == source {
                     self.source_clear_px
                 } else {
@@ -200,7 +200,7 @@ impl<'a> ApproachPlanner<'a> {
             if !d.is_finite() {
                 continue;
             }
-            let total = d + norm(sub(goal, self.nodes[u]));
+            let total = d + norm_hypot(sub(goal, self.nodes[u]));
             let clear = if u == self.source {
                 self.goal_clear_px.min(self.source_clear_px)
             } else {
@@ -252,7 +252,7 @@ impl Route {
         let mut cum_px = vec![0.0];
         for w in points.windows(2) {
             let last = cum_px[cum_px.len() - 1];
-            cum_px.push(last + norm(sub(w[1], w[0])));
+            cum_px.push(last + norm_hypot(sub(w[1], w[0])));
         }
         Route {
             points,
@@ -323,7 +323,7 @@ impl Route {
         let a = self.point_at(self.s_px - 0.5);
         let b = self.point_at(self.s_px + 0.5);
         let d = sub(b, a);
-        let n = norm(d);
+        let n = norm_hypot(d);
         if n < 1e-12 {
             [0.0, 0.0]
         } else {

@@ -5,7 +5,7 @@
 use pushbench_sim::geometry::Point;
 
 use super::shape::BlockShape;
-use crate::dubins::algorithm::se2::Pose;
+use pushbench_planar::geometry::Pose;
 
 /// Distance from the arena's edge to the walls' inner faces, px.
 pub const WALL_INSET_PX: f64 = 7.0;

@@ -15,8 +15,8 @@ use pushbench_sim::geometry::Point;
 use super::pusher::PusherModel;
 use super::shape::BlockShape;
 use crate::dubins::algorithm::FlatPushing;
-use crate::dubins::algorithm::limit_surface::cross;
-use crate::dubins::algorithm::se2::{Pose, norm, rotate, sub, to_body, wrap_angle};
+use pushbench_planar::geometry::cross;
+use pushbench_planar::geometry::{Pose, norm_hypot, rotate, sub, to_body, wrap_angle};
 
 /// The quasi-static one-step model of pusher and block.
 #[derive(Debug, Clone, Copy)]
@@ -76,7 +76,7 @@ impl StepModel<'_> {
             let c = self.shape.closest(pb);
             let depth = self.radius_px - c.distance_px;
             let d = sub(c.point, pb);
-            let len = norm(d);
+            let len = norm_hypot(d);
             if depth > 0.0 && len > 1e-12 {
                 // Normal from the pusher into the block (flipped when the centre is inside).
                 let s = if c.distance_px >= 0.0 { 1.0 } else { -1.0 };
@@ -189,7 +189,7 @@ pub fn solve_target(
             -(a[1][1] * jtr[0] - a[0][1] * jtr[1]) / det,
             -(-a[1][0] * jtr[0] + a[0][0] * jtr[1]) / det,
         ];
-        let dn = norm(d);
+        let dn = norm_hypot(d);
         if dn > 40.0 {
             d = [d[0] * 40.0 / dn, d[1] * 40.0 / dn];
         }

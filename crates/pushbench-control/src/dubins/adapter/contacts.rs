@@ -12,9 +12,9 @@
 use pushbench_sim::geometry::Point;
 
 use super::shape::{BlockShape, Feature};
-use crate::dubins::algorithm::limit_surface::cross;
-use crate::dubins::algorithm::se2::{norm, wrap_angle};
 use crate::dubins::algorithm::{FlatPushing, LimitSurface, PointContact};
+use pushbench_planar::geometry::cross;
+use pushbench_planar::geometry::{norm_hypot, wrap_angle};
 
 /// A convex exterior corner a disc can push, with its usable cone of force directions.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -73,7 +73,7 @@ const SCAN_STEP_RAD: f64 = 0.5 * std::f64::consts::PI / 180.0;
 /// The convex exterior corners where a disc of `radius_px` can push towards the centre of mass
 /// (the straight push lies inside the usable cone by at least `min_half_rad` on both sides).
 pub fn contact_sites(shape: &BlockShape, radius_px: f64, min_half_rad: f64) -> Vec<ContactSite> {
-    let ext = &shape.exterior;
+    let ext = shape.exterior();
     let n = ext.len();
     let mut out = Vec::new();
     for i in 0..n {
@@ -81,7 +81,7 @@ pub fn contact_sites(shape: &BlockShape, radius_px: f64, min_half_rad: f64) -> V
         let e0 = [v[0] - prev[0], v[1] - prev[1]];
         let e1 = [next[0] - v[0], next[1] - v[1]];
         let turn = cross(e0, e1).atan2(e0[0] * e1[0] + e0[1] * e1[1]);
-        if turn <= 1e-6 || norm(v) < 1e-6 {
+        if turn <= 1e-6 || norm_hypot(v) < 1e-6 {
             continue; // reflex or straight corner, or the corner is the centre of mass
         }
         // Inward normals (interior on the left of a counter-clockwise ring).

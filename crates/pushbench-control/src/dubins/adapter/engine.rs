@@ -17,8 +17,9 @@ use super::identify::Probe;
 use super::pusher::PusherModel;
 use super::shape::BlockShape;
 use crate::ControlError;
-use crate::dubins::algorithm::se2::{Pose, norm, sub, to_body, to_world, wrap_angle};
 use crate::dubins::algorithm::{DubinsPath, FlatPushing, Stabilizer};
+use pushbench_planar::geometry::{Pose, norm_hypot, sub, to_body, to_world, wrap_angle};
+use pushbench_planar::polygon::closest_on_segment;
 
 mod selection;
 mod tracking;
@@ -257,8 +258,8 @@ impl Adapter {
 
     fn on_approach(&mut self, eng: Engagement, mut route: Route, p: Point, v: Point) -> Next {
         let step_s = self.model.step_s();
-        let at_end = route.remaining_px() < 1e-9 && norm(sub(route.end(), p)) < 1.0;
-        if at_end && norm(v) * step_s < 1.5 {
+        let at_end = route.remaining_px() < 1e-9 && norm_hypot(sub(route.end(), p)) < 1.0;
+        if at_end && norm_hypot(v) * step_s < 1.5 {
             let prog = if self.cfg.probe && self.gain[eng.site].is_none() {
                 Progress::probing()
             } else {
@@ -285,7 +286,7 @@ impl Adapter {
             return Next::Go(Phase::Select);
         }
         let d = sub(target, p);
-        let n = norm(d);
+        let n = norm_hypot(d);
         let step = 20.0f64.min(n);
         let p_des = if n > 1e-9 {
             [p[0] + d[0] * step / n, p[1] + d[1] * step / n]
@@ -300,19 +301,17 @@ impl Adapter {
 
     /// A point outside the exterior ring beyond its nearest edge, body frame.
     fn exterior_exit(&self, pb: Point) -> Point {
-        let ext = &self.shape.exterior;
+        let ext = self.shape.exterior();
         let n = ext.len();
         let mut best = (f64::INFINITY, pb);
         for i in 0..n {
             let (a, b) = (ext[i], ext[(i + 1) % n]);
             let d = sub(b, a);
-            let len2 = (d[0] * d[0] + d[1] * d[1]).max(1e-12);
-            let t = (((pb[0] - a[0]) * d[0] + (pb[1] - a[1]) * d[1]) / len2).clamp(0.0, 1.0);
-            let q = [a[0] + t * d[0], a[1] + t * d[1]];
-            let dist = norm(sub(q, pb));
+            let (q, _) = closest_on_segment(pb, a, b);
+            let dist = norm_hypot(sub(q, pb));
             if dist < best.0 {
                 // Outward normal of a counter-clockwise ring: right of the edge direction.
-                let len = len2.sqrt();
+                let len = (d[0] * d[0] + d[1] * d[1]).max(1e-12).sqrt();
                 let out = [d[1] / len, -d[0] / len];
                 let k = self.radius_px + 8.0;
                 best = (dist, [q[0] + k * out[0], q[1] + k * out[1]]);

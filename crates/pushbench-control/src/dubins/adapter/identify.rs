@@ -11,7 +11,7 @@
 //! the Dubins radii for the rest of the episode.
 
 use crate::dubins::algorithm::FlatPushing;
-use crate::dubins::algorithm::se2::{Pose, wrap_angle};
+use pushbench_planar::geometry::{Pose, wrap_angle};
 
 /// One probe: what was commanded and what the object did.
 #[derive(Debug, Clone, Copy, PartialEq)]

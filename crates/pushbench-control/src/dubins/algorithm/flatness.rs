@@ -21,10 +21,11 @@
 //! sticking velocity all follow algebraically from the flat output's path (position, heading,
 //! curvature): that is the flatness.
 
-use pushbench_sim::geometry::Point;
+use pushbench_planar::geometry::{
+    Point, Pose, cross, dot, norm_hypot, rotate, to_world, wrap_angle,
+};
 
-use super::limit_surface::{LimitSurface, Twist, cross};
-use super::se2::{Pose, dot, norm, rotate, to_world, wrap_angle};
+use super::limit_surface::{LimitSurface, Twist};
 
 /// A point contact in the object's body frame (centre of mass at the origin).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -61,8 +62,8 @@ pub struct FlatPushing {
 impl FlatPushing {
     /// The car of `contact` under limit surface `ls`; errors when the cone excludes `−p̂`.
     pub fn new(ls: LimitSurface, contact: PointContact) -> Result<FlatPushing, FlatnessError> {
-        let l_px = norm(contact.point_px);
-        let n_len = norm(contact.normal);
+        let l_px = norm_hypot(contact.point_px);
+        let n_len = norm_hypot(contact.normal);
         if !(l_px > 1e-9 && n_len > 1e-12 && contact.mu.is_finite() && contact.mu >= 0.0) {
             return Err(FlatnessError::Degenerate);
         }

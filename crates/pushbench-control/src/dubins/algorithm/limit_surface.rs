@@ -12,7 +12,8 @@
 //! velocity is zeroed every physics substep (`damping = 0`), so each contact impulse `J` moves
 //! it by `M⁻¹ J` with `M = diag(m, m, I)`, i.e. `t ∝ diag(1, 1, m/I) w`.
 
-use pushbench_sim::geometry::{Point, polar_second_moment, signed_area};
+use pushbench_planar::geometry::{Point, cross};
+use pushbench_planar::polygon::{polar_second_moment, signed_area};
 
 /// A body twist `[v_x px/s, v_y px/s, ω rad/s]` (any common scale), body frame.
 pub type Twist = [f64; 3];
@@ -103,9 +104,4 @@ impl LimitSurface {
         // v + ω ẑ×r = 0  ⇒  r = ẑ×v / ω.
         Some([-t[1] / t[2], t[0] / t[2]])
     }
-}
-
-/// z-component of the planar cross product `a × b`.
-pub fn cross(a: Point, b: Point) -> f64 {
-    a[0] * b[1] - a[1] * b[0]
 }

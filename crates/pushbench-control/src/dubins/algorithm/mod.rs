@@ -9,17 +9,16 @@
 //! - [`limit_surface`]: `H(w) = wᵀ A w`, `A = diag(1, 1, 1/c²)`, twist `∝ A w`.
 //! - [`flatness`]: the flat output, the car it drives, the motion cone's turning radius, and the
 //!   maps from a car curvature to the contact force, object twist and pusher velocity.
-//! - [`planner`]: shortest Dubins paths (LSL, LSR, RSL, RSR, LRL, RLR).
+//! - `pushbench_planar::dubins` (re-exported here): shortest Dubins paths (LSL, LSR, RSL,
+//!   RSR, LRL, RLR), shared with the `contact` controller.
 //! - [`stabilization`]: curvature feedback that keeps the car on its path.
-//! - [`se2`]: pose algebra shared by the above.
+//! - `pushbench_planar::geometry`: the pose algebra shared by the above.
 
 pub mod flatness;
 pub mod limit_surface;
-pub mod planner;
-pub mod se2;
 pub mod stabilization;
 
 pub use flatness::{FlatPushing, FlatnessError, PointContact};
 pub use limit_surface::LimitSurface;
-pub use planner::{DubinsPath, Segment, Word};
+pub use pushbench_planar::dubins::{DubinsPath, Segment, Word};
 pub use stabilization::{PathError, Stabilizer};

@@ -7,8 +7,8 @@
 //! `κ = κ_ref − k_y e_y − k_ψ sin e_ψ` makes them a critically damped second-order system in
 //! `s` with characteristic length `L` (`k_y = 1/L²`, `k_ψ = 2/L`).
 
-use super::planner::DubinsPath;
-use super::se2::{Pose, wrap_angle};
+use pushbench_planar::dubins::DubinsPath;
+use pushbench_planar::geometry::{Pose, wrap_angle};
 
 /// Where the car is relative to its path.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -10,9 +10,9 @@ use pushbench_sim::geometry::Point;
 
 use super::{Adapter, Engagement};
 use crate::dubins::adapter::approach::ApproachPlanner;
-use crate::dubins::algorithm::planner::advance;
-use crate::dubins::algorithm::se2::{Pose, norm, sub, to_world};
 use crate::dubins::algorithm::{DubinsPath, FlatPushing};
+use pushbench_planar::dubins::advance;
+use pushbench_planar::geometry::{Pose, norm_hypot, sub, to_world};
 
 /// Turning radii are capped here (a one-sided cone's weak side), px.
 const MAX_RADIUS_PX: f64 = 2000.0;
@@ -224,7 +224,7 @@ impl Adapter {
                 let Some(eng) = self.plan_unchecked(k, obj_m, pose) else {
                     continue;
                 };
-                let hop = norm(sub(self.sites[k].point_px, self.sites[j].point_px));
+                let hop = norm_hypot(sub(self.sites[k].point_px, self.sites[j].point_px));
                 let cost = eng.path.length_px()
                     + len2
                     + self.cfg.switch_cost_px
@@ -284,7 +284,7 @@ impl Adapter {
         if w[3] - hi(1) < PINNED_PX {
             away[1] -= 1.0;
         }
-        let n = norm(away);
+        let n = norm_hypot(away);
         if n < 1e-9 {
             return None;
         }

@@ -9,7 +9,7 @@ use crate::dubins::adapter::command::{StepGoal, StepModel, solve_target};
 use crate::dubins::adapter::identify::{Probe, fit_gain};
 use crate::dubins::adapter::shape::Feature;
 use crate::dubins::algorithm::FlatPushing;
-use crate::dubins::algorithm::se2::{Pose, integrate_body_twist, norm, sub, to_body, to_world};
+use pushbench_planar::geometry::{Pose, integrate_body_twist, norm_hypot, sub, to_body, to_world};
 
 /// Distance of the touched point from the corner beyond which the pusher has slipped off, px.
 const SLIP_PX: f64 = 3.0;
@@ -152,7 +152,7 @@ impl Adapter {
         ds_px: f64,
     ) -> Point {
         let alpha = eng.flat.force_angle_for_curvature(kappa);
-        let vp = norm(eng.flat.pusher_velocity_per_px(kappa)).max(1e-6);
+        let vp = norm_hypot(eng.flat.pusher_velocity_per_px(kappa)).max(1e-6);
         let ds = ds_px.min(self.cfg.push_pusher_step_px / vp).max(0.0);
         // First guess: the sticking model's pusher position after the step.
         let t = eng.flat.object_twist_per_px(kappa);
@@ -195,10 +195,10 @@ impl Adapter {
     pub(super) fn contact_state(&self, site: usize, pose: Pose, p: Point) -> (f64, bool) {
         let pb = to_body(pose, p);
         let s = &self.sites[site];
-        let gap = norm(sub(pb, s.point_px)) - self.radius_px;
+        let gap = norm_hypot(sub(pb, s.point_px)) - self.radius_px;
         let c = self.shape.closest(pb);
         let on = matches!(c.feature, Feature::Vertex { ring: 0, index } if index == s.vertex)
-            || norm(sub(c.point, s.point_px)) < SLIP_PX;
+            || norm_hypot(sub(c.point, s.point_px)) < SLIP_PX;
         (gap, on)
     }
 }

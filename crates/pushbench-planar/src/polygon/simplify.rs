@@ -6,9 +6,11 @@
 //! offending segment gets back the input vertex farthest from it, exactly the split
 //! Douglas–Peucker would make next. This ends, at worst at the (valid) input itself.
 
-use super::poly::{segments_touch, turn_cosine, turn_sine};
-use crate::SimError;
-use crate::geometry::{Point, point_in_ring, segment_distance, signed_area};
+use super::PolygonError;
+use super::area::signed_area;
+use super::ring::point_in_ring;
+use super::segment::{segment_distance, segments_touch, turn_cosine, turn_sine};
+use crate::geometry::{Point, cmp_xy};
 
 /// The input vertex strictly between kept indices `s` and `e` (cyclic) farthest from chord
 /// `s e`, with its distance; `None` when they are neighbours.
@@ -27,8 +29,10 @@ fn farthest(ring: &[Point], s: usize, e: usize) -> Option<(usize, f64)> {
     best
 }
 
-/// Plain Douglas–Peucker of a closed ring: which vertices to keep (at least three).
-fn douglas_peucker(ring: &[Point], tol: f64) -> Vec<bool> {
+/// Plain Douglas–Peucker of a closed ring with tolerance `tol` px: which vertices to keep (at
+/// least three). The anchors are the leftmost (then topmost) vertex and the vertex farthest
+/// from it; no topology check (see [`simplify_rings`] for that).
+pub fn douglas_peucker(ring: &[Point], tol: f64) -> Vec<bool> {
     let n = ring.len();
     let mut keep = vec![false; n];
     if n <= 3 {
@@ -37,11 +41,7 @@ fn douglas_peucker(ring: &[Point], tol: f64) -> Vec<bool> {
     }
     // Anchors: the leftmost (then topmost) vertex, and the vertex farthest from it.
     let a = (0..n)
-        .min_by(|&i, &j| {
-            ring[i][0]
-                .total_cmp(&ring[j][0])
-                .then(ring[i][1].total_cmp(&ring[j][1]))
-        })
+        .min_by(|&i, &j| cmp_xy(&ring[i], &ring[j]))
         .unwrap_or(0);
     let b = (0..n)
         .max_by(|&i, &j| {
@@ -72,6 +72,16 @@ fn douglas_peucker(ring: &[Point], tol: f64) -> Vec<bool> {
         }
     }
     keep
+}
+
+/// [`douglas_peucker`]'s kept vertices of one ring, in ring order (no topology check: for
+/// a ring on its own, or several far enough apart that `tol` cannot make them touch).
+pub fn simplify_ring(ring: &[Point], tol: f64) -> Vec<Point> {
+    ring.iter()
+        .zip(douglas_peucker(ring, tol))
+        .filter(|(_, k)| *k)
+        .map(|(p, _)| *p)
+        .collect()
 }
 
 /// Kept vertex indices of each ring, in ring order.
@@ -165,7 +175,7 @@ fn conflicts(rings: &[Vec<Point>], kept: &[Vec<usize>]) -> Vec<(usize, usize)> {
 ///
 /// The input must itself be a valid polygon with holes; every output ring keeps at least three
 /// of its input vertices, in order.
-pub(crate) fn simplify_rings(rings: &[Vec<Point>], tol: f64) -> Result<Vec<Vec<Point>>, SimError> {
+pub fn simplify_rings(rings: &[Vec<Point>], tol: f64) -> Result<Vec<Vec<Point>>, PolygonError> {
     let mut keep: Vec<Vec<bool>> = rings.iter().map(|r| douglas_peucker(r, tol)).collect();
     loop {
         let kept = kept_indices(&keep);
@@ -189,9 +199,7 @@ pub(crate) fn simplify_rings(rings: &[Vec<Point>], tol: f64) -> Result<Vec<Vec<P
             }
         }
         if !progressed {
-            return Err(SimError::Geometry(
-                "simplification cannot resolve a self-intersection of the input outline".into(),
-            ));
+            return Err(PolygonError::Unresolvable);
         }
     }
 }
@@ -220,6 +228,19 @@ mod tests {
         assert!(out[0].contains(&[50.0, -1.9]));
         assert!(out[1].len() >= 3);
         assert!(out[1].iter().all(|&p| point_in_ring(p, &out[0])));
+    }
+
+    #[test]
+    fn collinear_runs_collapse_to_corners() {
+        let ring: Vec<Point> = (0..10)
+            .map(|i| [i as f64, 0.0])
+            .chain((0..10).map(|i| [9.0, i as f64]))
+            .chain((0..10).map(|i| [9.0 - i as f64, 9.0]))
+            .chain((0..10).map(|i| [0.0, 9.0 - i as f64]))
+            .collect();
+        let out = simplify_ring(&ring, 0.1);
+        assert!(out.len() <= 8, "{out:?}");
+        assert_eq!(signed_area(&out), signed_area(&ring));
     }
 
     #[test]

@@ -11,13 +11,18 @@
 //! own direction's radius; with equal radii this is exactly the classic Dubins car (and only
 //! then is the shortest of the six words guaranteed time-optimal).
 //!
-//! "Left" is the positive-angle turn of the pose algebra ([`super::se2`]).
+//! "Left" is the positive-angle turn of the pose algebra ([`crate::geometry`]): a pose
+//! `[x px, y px, heading rad]` moves along `(cos h, sin h)`.
+//!
+//! The same words serve a block pushed at one flat face by a frictionless disc: its centre of
+//! gravity moves along the face's inward normal (the car's heading) and turns at a curvature
+//! `(r×n)/(I/m)` set by where along the face the disc sits, so the face's reachable contact
+//! offsets give the two radii ([`crate::push_model`]). [`Arc`] lists and [`sample_arcs`] let a
+//! caller extend a word with further pieces (a straight lead-in, a single staged arc).
 
 use std::f64::consts::TAU;
 
-use pushbench_sim::geometry::Point;
-
-use super::se2::{Pose, mod_two_pi, wrap_angle};
+use crate::geometry::{Point, Pose, angle_of, mod_two_pi, wrap_angle};
 
 /// One piece of a Dubins word.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -206,32 +211,23 @@ impl DubinsPath {
         self.sample(self.length_px())
     }
 
+    /// The three pieces of the path with their signed curvatures.
+    pub fn arcs(&self) -> [Arc; 3] {
+        let segs = self.word.segments();
+        std::array::from_fn(|i| Arc {
+            curvature_per_px: segs[i].curvature_lr(self.left_px, self.right_px),
+            length_px: self.lengths_px[i],
+        })
+    }
+
     /// The pose at arc length `s_px` (clamped to the path).
     pub fn sample(&self, s_px: f64) -> Pose {
-        let mut pose = self.start;
-        let mut left = s_px.clamp(0.0, self.length_px());
-        for (seg, &len) in self.word.segments().iter().zip(&self.lengths_px) {
-            let d = left.min(len);
-            pose = advance(pose, seg.curvature_lr(self.left_px, self.right_px), d);
-            left -= d;
-            if left <= 0.0 {
-                break;
-            }
-        }
-        pose
+        sample_arcs(self.start, &self.arcs(), s_px.clamp(0.0, self.length_px()))
     }
 
     /// Signed curvature at arc length `s_px` (1/px).
     pub fn curvature_at(&self, s_px: f64) -> f64 {
-        let mut acc = 0.0;
-        let segs = self.word.segments();
-        for (i, &len) in self.lengths_px.iter().enumerate() {
-            acc += len;
-            if s_px < acc || i == 2 {
-                return segs[i].curvature_lr(self.left_px, self.right_px);
-            }
-        }
-        0.0
+        curvature_at(&self.arcs(), s_px)
     }
 
     /// Poses every `step_px` from the start, plus the end: `(s px, pose)`.
@@ -250,6 +246,44 @@ impl DubinsPath {
         }
         out
     }
+}
+
+/// One constant-curvature piece of a path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Arc {
+    /// Signed curvature, 1/px (positive: heading increases; 0: a straight).
+    pub curvature_per_px: f64,
+    /// Length along the path, px.
+    pub length_px: f64,
+}
+
+/// The pose reached `s_px` along the pieces `arcs` from `start` (at most their total length:
+/// the walk stops where they end).
+pub fn sample_arcs(start: Pose, arcs: &[Arc], s_px: f64) -> Pose {
+    let mut pose = start;
+    let mut left = s_px;
+    for arc in arcs {
+        let d = left.min(arc.length_px);
+        pose = advance(pose, arc.curvature_per_px, d);
+        left -= d;
+        if left <= 0.0 {
+            break;
+        }
+    }
+    pose
+}
+
+/// Signed curvature of the piece at arc length `s_px` along `arcs` (that of the last piece
+/// beyond their end, 0 for none), 1/px.
+pub fn curvature_at(arcs: &[Arc], s_px: f64) -> f64 {
+    let mut acc = 0.0;
+    for (i, arc) in arcs.iter().enumerate() {
+        acc += arc.length_px;
+        if s_px < acc || i + 1 == arcs.len() {
+            return arc.curvature_per_px;
+        }
+    }
+    0.0
 }
 
 /// Moves a pose `d_px` along a path of constant curvature `kappa` (1/px).
@@ -271,10 +305,6 @@ pub fn advance(pose: Pose, kappa: f64, d_px: f64) -> Pose {
 fn circle(pose: Pose, r: f64, side: f64) -> Point {
     let (s, c) = pose[2].sin_cos();
     [pose[0] - side * r * s, pose[1] + side * r * c]
-}
-
-fn angle_of(v: Point) -> f64 {
-    v[1].atan2(v[0])
 }
 
 /// Segment lengths (px) of the solutions of one word (up to two for CCC), left arcs drawn at

@@ -6,16 +6,17 @@
 //! separate form a convex polygon. The pieces use only polygon vertices, tile the polygon
 //! exactly and are strictly convex (straight-angle vertices are dropped at the end).
 
-use super::poly::{turn_cosine, turn_sine};
-use crate::SimError;
-use crate::geometry::{Point, centroid, signed_area};
+use super::PolygonError;
+use super::area::{centroid, signed_area};
+use super::segment::{turn_cosine, turn_sine};
+use crate::geometry::{Point, cmp_yx};
 use std::collections::BTreeMap;
 
 /// |sin| of a turn at or below which a vertex counts as straight (collinear).
 ///
 /// Tiny enough that dropping such a vertex changes a piece's area by < 1e-7 px² even for
 /// 140 px edges, so the pieces still tile the polygon to far better than 1e-9 relative.
-pub(crate) const STRAIGHT_SINE: f64 = 1e-12;
+pub const STRAIGHT_SINE: f64 = 1e-12;
 
 /// Whether the path a → b → c turns left or goes straight on (no reflex angle, no fold-back).
 fn convex_turn(a: Point, b: Point, c: Point) -> bool {
@@ -24,10 +25,10 @@ fn convex_turn(a: Point, b: Point, c: Point) -> bool {
 }
 
 /// Earcut triangles as vertex-index triples with positive signed area (shoelace sense).
-fn triangulate(points: &[Point], ring_starts: &[usize]) -> Result<Vec<[usize; 3]>, SimError> {
+fn triangulate(points: &[Point], ring_starts: &[usize]) -> Result<Vec<[usize; 3]>, PolygonError> {
     let coords: Vec<f64> = points.iter().flat_map(|p| [p[0], p[1]]).collect();
     let indices = earcutr::earcut(&coords, ring_starts, 2)
-        .map_err(|e| SimError::Geometry(format!("earcut failed: {e:?}")))?;
+        .map_err(|e| PolygonError::Earcut(format!("{e:?}")))?;
     let mut tris: Vec<[usize; 3]> = indices
         .chunks_exact(3)
         .map(|t| [t[0], t[1], t[2]])
@@ -127,10 +128,10 @@ fn drop_straight(mut poly: Vec<Point>) -> Vec<Point> {
 /// Strictly convex pieces whose union is the polygon, interiors disjoint, positive signed area,
 /// each starting at its topmost-then-leftmost vertex, ordered by centroid (top to bottom, then
 /// left to right).
-pub(crate) fn convex_pieces(
+pub fn convex_pieces(
     exterior: &[Point],
     holes: &[Vec<Point>],
-) -> Result<Vec<Vec<Point>>, SimError> {
+) -> Result<Vec<Vec<Point>>, PolygonError> {
     let mut points: Vec<Point> = exterior.to_vec();
     let mut starts = Vec::with_capacity(holes.len());
     for h in holes {
@@ -145,9 +146,10 @@ pub(crate) fn convex_pieces(
         .map(|t| signed_area(&[points[t[0]], points[t[1]], points[t[2]]]))
         .sum();
     if (tri_area - polygon_area).abs() > 1e-10 * polygon_area {
-        return Err(SimError::Geometry(format!(
-            "triangulation covers {tri_area} px² of a {polygon_area} px² polygon"
-        )));
+        return Err(PolygonError::Triangulation {
+            tri_area_px2: tri_area,
+            polygon_area_px2: polygon_area,
+        });
     }
     let mut pieces: Vec<Vec<Point>> = hertel_mehlhorn(&points, tris)
         .into_iter()
@@ -157,30 +159,19 @@ pub(crate) fn convex_pieces(
     for p in &mut pieces {
         let n = p.len();
         if (0..n).any(|k| turn_sine(p[(k + n - 1) % n], p[k], p[(k + 1) % n]) <= STRAIGHT_SINE) {
-            return Err(SimError::Geometry(
-                "convex decomposition left a non-convex piece".into(),
-            ));
+            return Err(PolygonError::NonConvexPiece);
         }
-        let first = (0..n)
-            .min_by(|&i, &j| {
-                p[i][1]
-                    .total_cmp(&p[j][1])
-                    .then(p[i][0].total_cmp(&p[j][0]))
-            })
-            .unwrap_or(0);
+        let first = (0..n).min_by(|&i, &j| cmp_yx(&p[i], &p[j])).unwrap_or(0);
         p.rotate_left(first);
     }
-    pieces.sort_by(|a, b| {
-        let (ca, cb) = (centroid(a), centroid(b));
-        ca[1].total_cmp(&cb[1]).then(ca[0].total_cmp(&cb[0]))
-    });
+    pieces.sort_by(|a, b| cmp_yx(&centroid(a), &centroid(b)));
     Ok(pieces)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::clip_convex;
+    use crate::polygon::clip_convex;
 
     #[test]
     fn square_with_square_hole() {

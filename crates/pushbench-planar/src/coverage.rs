@@ -6,7 +6,8 @@
 //! exact up to rounding (within 1e-12 of shapely on the fixtures) and needs no general
 //! polygon boolean operations.
 
-use crate::geometry::{Point, bounds, clip_convex, signed_area};
+use crate::geometry::Point;
+use crate::polygon::{bounds, clip_convex, signed_area};
 
 /// Area of the overlap of two sets of convex pieces (each set interior-disjoint), px².
 pub fn overlap_area(a: &[Vec<Point>], b: &[Vec<Point>]) -> f64 {
@@ -35,4 +36,22 @@ pub fn pieces_area(pieces: &[Vec<Point>]) -> f64 {
 /// Coverage of `goal` by `block`: overlap area over goal area, in [0, 1].
 pub fn coverage(block: &[Vec<Point>], goal: &[Vec<Point>]) -> f64 {
     overlap_area(goal, block) / pieces_area(goal)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn half_shifted_square_covers_half() {
+        let goal = vec![vec![[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]]];
+        // The block as two interior-disjoint pieces, shifted right by 1.
+        let block = vec![
+            vec![[1.0, 0.0], [2.0, 0.0], [2.0, 2.0], [1.0, 2.0]],
+            vec![[2.0, 0.0], [3.0, 0.0], [3.0, 2.0], [2.0, 2.0]],
+        ];
+        assert!((coverage(&block, &goal) - 0.5).abs() < 1e-15);
+        assert_eq!(pieces_area(&block), 4.0);
+        assert_eq!(overlap_area(&goal, &goal), 4.0);
+    }
 }

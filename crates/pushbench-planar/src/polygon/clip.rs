@@ -1,0 +1,59 @@
+//! Intersection of convex polygons: what exact coverage is built from.
+
+use super::area::signed_area;
+use crate::geometry::Point;
+
+/// Intersection of two convex polygons (Sutherland–Hodgman), either winding.
+///
+/// Returns an empty list when they do not overlap. Exact up to floating-point rounding,
+/// which is what the coverage metric needs (shapely computes the same area).
+pub fn clip_convex(subject: &[Point], clip: &[Point]) -> Vec<Point> {
+    let mut output: Vec<Point> = subject.to_vec();
+    let n = clip.len();
+    if n < 3 || subject.len() < 3 {
+        return Vec::new();
+    }
+    let orientation = if signed_area(clip) >= 0.0 { 1.0 } else { -1.0 };
+    let mut input = Vec::with_capacity(output.len() + n);
+    for i in 0..n {
+        if output.is_empty() {
+            break;
+        }
+        let a = clip[i];
+        let b = clip[(i + 1) % n];
+        let side = |p: &Point| {
+            orientation * ((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]))
+        };
+        std::mem::swap(&mut input, &mut output);
+        output.clear();
+        let m = input.len();
+        for j in 0..m {
+            let p = input[j];
+            let q = input[(j + 1) % m];
+            let sp = side(&p);
+            let sq = side(&q);
+            if sp >= 0.0 {
+                output.push(p);
+            }
+            if (sp >= 0.0) != (sq >= 0.0) {
+                let t = sp / (sp - sq);
+                output.push([p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])]);
+            }
+        }
+    }
+    output
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clip_overlapping_squares() {
+        let a = [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]];
+        let b = [[1.0, 1.0], [3.0, 1.0], [3.0, 3.0], [1.0, 3.0]];
+        assert!((signed_area(&clip_convex(&a, &b)).abs() - 1.0).abs() < 1e-12);
+        let far = [[5.0, 5.0], [6.0, 5.0], [6.0, 6.0]];
+        assert!(signed_area(&clip_convex(&a, &far)).abs() < 1e-12);
+    }
+}
