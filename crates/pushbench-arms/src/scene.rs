@@ -203,7 +203,7 @@ fn inertial(i: &Inertial) -> String {
 
 fn primitive(p: &Primitive, params: &SceneParams) -> String {
     let arm = format!(
-        r#"contype="{ARM_CONTYPE}" conaffinity="{ARM_CONAFFINITY}" priority="1" friction="{} 0.005 0.0001""#,
+        r#"contype="{ARM_CONTYPE}" conaffinity="{ARM_CONAFFINITY}" priority="1" friction="{} 0.005 0.0001" solref="0.005 1""#,
         f(params.stick_friction)
     );
     let (kind, from, to, r, c) = match p {
