@@ -14,16 +14,21 @@
 //! - [`scene`]: the MuJoCo model (MJCF text) of table, arena, block, arm and stick.
 //! - [`world`]: the MuJoCo world and its step under the Cartesian controller.
 //! - [`controller`]: the Cartesian tip controller (planar target → joint targets).
-//! - [`camera`] and [`raster`]: the calibrated camera and the deterministic z-buffer renderer.
+//! - [`camera`], [`raster`] and [`view`]: the calibrated camera, the deterministic z-buffer
+//!   rasteriser and the scene's triangles.
 //! - [`env`](mod@env): the gym-style environment: reset/step/observe, coverage, pushes, failures.
 
+pub mod camera;
 pub mod controller;
+pub mod env;
 pub mod error;
 pub mod frames;
 pub mod ik;
 pub mod kinematics;
+pub mod raster;
 pub mod robot;
 pub mod scene;
+pub mod view;
 pub mod world;
 
 pub use error::ArmError;

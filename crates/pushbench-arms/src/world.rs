@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use mujoco_rs::prelude::*;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Matrix3;
 use pushbench_sim::block::BlockGeometry;
 
 use crate::ArmError;
@@ -316,15 +316,16 @@ impl ArmWorld {
     }
 }
 
-/// Unused helper kept private: a vector's norm (keeps the nalgebra import explicit).
-#[allow(dead_code)]
-fn norm(v: [f64; 3]) -> f64 {
-    Vector3::from(v).norm()
-}
-
 impl ArmWorld {
     /// The controller's joint reference, rad.
     pub fn q_ref(&self) -> &[f64] {
         self.controller.q_ref()
+    }
+}
+
+impl ArmWorld {
+    /// The block body's id.
+    pub fn block_body_id(&self) -> usize {
+        self.ids.block_body
     }
 }

@@ -6,7 +6,7 @@
 //! modified-DH frames, so the figures carry over unchanged); servo gains, armature and damping
 //! from the same Menagerie model (its `general` actuators: kp 4500/3500/2000, kv = kp / 10).
 
-use std::f64::consts::FRAC_PI_2;
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -175,7 +175,8 @@ pub fn model() -> RobotModel {
         },
         joints,
         flange,
-        // Menagerie's `home` keyframe: the flange points down in front of the base.
-        posture_rad: vec![0.0, 0.0, 0.0, -1.57079, 0.0, 1.57079, -0.7853],
+        // Menagerie's `home` keyframe (its -1.57079, 1.57079, -0.7853 as π/2, π/4): the flange
+        // points down in front of the base.
+        posture_rad: vec![0.0, 0.0, 0.0, -FRAC_PI_2, 0.0, FRAC_PI_2, -FRAC_PI_4],
     }
 }

@@ -39,7 +39,8 @@ pub const DH: [DhRow; 6] = [
 ];
 
 const TWO_PI: f64 = 2.0 * PI;
-/// Joint ranges (Menagerie), rad.
+/// Joint ranges (Menagerie, its figures as written), rad.
+#[allow(clippy::approx_constant)]
 const RANGES: [[f64; 2]; 6] = [
     [-TWO_PI, TWO_PI],
     [-TWO_PI, TWO_PI],
