@@ -48,3 +48,21 @@ pub fn tool_jacobian(
     }
     (tool, jac)
 }
+
+/// The flange pose at `q_rad` as `pushbench arm fk` prints it: `{"robot", "flange": [x, y, z]
+/// (m), "rotation": 3 × 3 rows}` in the robot's base frame.
+pub fn fk_json(model: &RobotModel, q_rad: &[f64]) -> serde_json::Value {
+    let t = flange(model, q_rad);
+    let r = t.rotation.to_rotation_matrix();
+    let m = r.matrix();
+    let p = t.translation.vector;
+    serde_json::json!({
+        "robot": model.robot.name(),
+        "flange": [p.x, p.y, p.z],
+        "rotation": [
+            [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
+            [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
+            [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
+        ],
+    })
+}

@@ -17,7 +17,9 @@
 //! - [`camera`], [`raster`] and [`view`]: the calibrated camera, the deterministic z-buffer
 //!   rasteriser and the scene's triangles.
 //! - [`env`](mod@env): the gym-style environment: reset/step/observe, coverage, pushes, failures.
+//! - [`bench`]: simulated seconds per wall second and the cost of a vision frame.
 
+pub mod bench;
 pub mod camera;
 pub mod controller;
 pub mod env;
