@@ -14,6 +14,13 @@ pub const LOOK_AT_M: [f64; 3] = [0.0, 0.03, 0.0];
 /// field of view of 42°.
 pub const FOCAL_PER_WIDTH: f64 = 1.3;
 
+/// The overview camera's centre, m: further back and higher, to show the arm whole.
+pub const OVERVIEW_EYE_M: [f64; 3] = [1.15, -0.55, 0.85];
+/// The overview camera's target, m.
+pub const OVERVIEW_LOOK_AT_M: [f64; 3] = [0.0, 0.15, 0.15];
+/// The overview camera's focal length per image width.
+pub const OVERVIEW_FOCAL_PER_WIDTH: f64 = 1.1;
+
 /// A calibrated pinhole camera.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Camera {
@@ -54,15 +61,27 @@ pub struct CameraSpec {
 }
 
 impl Camera {
-    /// The scene's camera at `width` × `height` px.
+    /// The scene's camera at `width` × `height` px: the calibrated one of the spec, which
+    /// vision observations come from.
     pub fn scene(width: usize, height: usize) -> Camera {
-        let eye = Vector3::from(EYE_M);
-        let target = Vector3::from(LOOK_AT_M);
+        Camera::looking(EYE_M, LOOK_AT_M, FOCAL_PER_WIDTH, width, height)
+    }
+
+    /// A wider view that shows the whole arm (figures and videos; not an observation).
+    pub fn overview(width: usize, height: usize) -> Camera {
+        Camera::looking(OVERVIEW_EYE_M, OVERVIEW_LOOK_AT_M, OVERVIEW_FOCAL_PER_WIDTH, width, height)
+    }
+
+    /// A camera at `eye` (m) looking at `at` (m), image x along the table's x, with focal
+    /// length `focal_per_width` × width.
+    pub fn looking(eye: [f64; 3], at: [f64; 3], focal_per_width: f64, width: usize, height: usize) -> Camera {
+        let eye = Vector3::from(eye);
+        let target = Vector3::from(at);
         let forward = (target - eye).normalize();
         let right = forward.cross(&Vector3::z()).normalize();
         let down = forward.cross(&right);
         let r = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[right, down, forward]));
-        let f = FOCAL_PER_WIDTH * width as f64;
+        let f = focal_per_width * width as f64;
         Camera {
             width,
             height,

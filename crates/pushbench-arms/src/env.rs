@@ -380,6 +380,11 @@ impl ArmEnv {
         self.view.render(self.world.data(), &camera)
     }
 
+    /// A frame of the overview camera (the whole arm) at `size` × `size` px: figures, videos.
+    pub fn render_overview(&mut self, size: usize) -> Rgb8Image {
+        self.view.render(self.world.data(), &Camera::overview(size, size))
+    }
+
     /// The task specification JSON redacted to `visibility`, with the arms additions:
     /// `embodiment`, `block_height` (mm), `camera` (96 × 96 intrinsics and pose) and, under
     /// `full`, the 3-D block's mass (kg), moment about its centre of mass (kg·mm²), centre of
