@@ -14,10 +14,19 @@ fn main() {
     for robot in Robot::ALL {
         let mut env = ArmEnv::new(ArmEnvConfig::benchmark(robot, Task::PushT)).expect("env");
         env.reset(Some(seed)).expect("reset");
-        for (view, img) in [("camera", env.render(size)), ("overview", env.render_overview(size))] {
+        for (view, img) in [
+            ("camera", env.render(size)),
+            ("overview", env.render_overview(size)),
+        ] {
             let path = format!("{out}/{}_{view}_{size}.png", robot.name());
-            image::save_buffer(&path, img.as_raw(), size as u32, size as u32, image::ColorType::Rgb8)
-                .expect("write png");
+            image::save_buffer(
+                &path,
+                img.as_raw(),
+                size as u32,
+                size as u32,
+                image::ColorType::Rgb8,
+            )
+            .expect("write png");
             println!("{path}");
         }
     }

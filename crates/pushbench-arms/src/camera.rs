@@ -69,12 +69,24 @@ impl Camera {
 
     /// A wider view that shows the whole arm (figures and videos; not an observation).
     pub fn overview(width: usize, height: usize) -> Camera {
-        Camera::looking(OVERVIEW_EYE_M, OVERVIEW_LOOK_AT_M, OVERVIEW_FOCAL_PER_WIDTH, width, height)
+        Camera::looking(
+            OVERVIEW_EYE_M,
+            OVERVIEW_LOOK_AT_M,
+            OVERVIEW_FOCAL_PER_WIDTH,
+            width,
+            height,
+        )
     }
 
     /// A camera at `eye` (m) looking at `at` (m), image x along the table's x, with focal
     /// length `focal_per_width` × width.
-    pub fn looking(eye: [f64; 3], at: [f64; 3], focal_per_width: f64, width: usize, height: usize) -> Camera {
+    pub fn looking(
+        eye: [f64; 3],
+        at: [f64; 3],
+        focal_per_width: f64,
+        width: usize,
+        height: usize,
+    ) -> Camera {
         let eye = Vector3::from(eye);
         let target = Vector3::from(at);
         let forward = (target - eye).normalize();

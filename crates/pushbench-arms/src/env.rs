@@ -382,7 +382,8 @@ impl ArmEnv {
 
     /// A frame of the overview camera (the whole arm) at `size` × `size` px: figures, videos.
     pub fn render_overview(&mut self, size: usize) -> Rgb8Image {
-        self.view.render(self.world.data(), &Camera::overview(size, size))
+        self.view
+            .render(self.world.data(), &Camera::overview(size, size))
     }
 
     /// The task specification JSON redacted to `visibility`, with the arms additions:
