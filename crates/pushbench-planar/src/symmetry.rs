@@ -3,6 +3,17 @@
 //!
 //! A block resting in such a pose already succeeds, or nearly, so a controller may aim at
 //! whichever equivalent of the goal is nearest instead of turning the block all the way.
+//!
+//! Both searches scan the self-coverage of the turned footprint for local maxima away from the
+//! identity and refine each; they differ in what they refine. [`equivalents`] (the MPC's)
+//! refines a turn and a shift, and returns offsets from the goal frame; [`turn_equivalents`]
+//! (the Dubins adapter's) refines the turn about the body origin only, at the goal itself.
+//! They are kept as two named variants because each controller's figures were measured with
+//! its own: giving the Dubins adapter the turn-and-shift search moves its chaotic N, O and Z
+//! episodes (`dubins-refined` 149.4 → 150.7 mean steps, all still solved). The coverage
+//! threshold is the caller's in both: how close to success an equivalent must be to be worth
+//! aiming at depends on how the controller finishes (the MPC, which plans against a pose metric
+//! and ends precisely, takes 0.94; the Dubins adapter, which stops on coverage, 0.96).
 
 use crate::coverage::coverage;
 use crate::geometry::{Point, Pose, rotate, sub, to_world, wrap_angle};
@@ -28,16 +39,9 @@ const MIN_TURN_RAD: f64 = 0.35;
 /// the identity is refined over a shift and a rotation by coordinate descent (an H, X or Z
 /// needs a shift of a few px to lie on itself) and kept when it reaches `min_coverage`.
 ///
-/// `min_coverage` is the caller's: how close to success an equivalent must be to be worth
-/// aiming at depends on how precisely the controller finishes (the MPC, which plans against
-/// the pose metric, takes 0.94; the Dubins adapter, which stops on coverage, 0.96).
+/// `min_coverage` is the caller's (see the module docs).
 pub fn equivalents(pieces: &[Vec<Point>], centre_px: Point, min_coverage: f64) -> Vec<Equivalent> {
-    let place = |pose: Pose| -> Vec<Vec<Point>> {
-        pieces
-            .iter()
-            .map(|p| p.iter().map(|&v| to_world(pose, v)).collect())
-            .collect()
-    };
+    let place = |pose: Pose| placed(pieces, pose);
     let goal = place([0.0, 0.0, 0.0]);
     // Pose rotated by d about the centre, then shifted by (dx, dy).
     let pose_of = |d: f64, dx: f64, dy: f64| {
@@ -92,6 +96,49 @@ pub fn equivalents(pieces: &[Vec<Point>], centre_px: Point, min_coverage: f64) -
     out
 }
 
+/// The poses of a block of convex `pieces` (body frame, px) turned about its body origin that
+/// cover the footprint at `goal` at least `min_coverage`: `goal` first, then one pose per
+/// local maximum of a 1° scan more than 20° from the identity and at least
+/// `min_coverage − 0.02`, refined by golden section between its neighbours.
+pub fn turn_equivalents(pieces: &[Vec<Point>], goal: Pose, min_coverage: f64) -> Vec<Pose> {
+    let goal_pieces = placed(pieces, goal);
+    let turned = |d: f64| [goal[0], goal[1], goal[2] + d];
+    let cov = |d: f64| coverage(&placed(pieces, turned(d)), &goal_pieces);
+    let step = 1f64.to_radians();
+    let n = 360;
+    let vals: Vec<f64> = (0..n).map(|k| cov(k as f64 * step)).collect();
+    let mut poses = vec![goal];
+    for k in 1..n {
+        let (a, b, c) = (vals[k - 1], vals[k], vals[(k + 1) % n]);
+        let away = k.min(n - k) as f64 * step > 20f64.to_radians();
+        if away && b >= a && b > c && b >= min_coverage - 0.02 {
+            let (mut lo, mut hi) = ((k as f64 - 1.0) * step, (k as f64 + 1.0) * step);
+            let g = 0.5 * (5f64.sqrt() - 1.0);
+            for _ in 0..30 {
+                let (x1, x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+                if cov(x1) > cov(x2) {
+                    hi = x2;
+                } else {
+                    lo = x1;
+                }
+            }
+            let d = 0.5 * (lo + hi);
+            if cov(d) >= min_coverage {
+                poses.push(turned(d));
+            }
+        }
+    }
+    poses
+}
+
+/// The pieces placed at `pose`, world frame.
+fn placed(pieces: &[Vec<Point>], pose: Pose) -> Vec<Vec<Point>> {
+    pieces
+        .iter()
+        .map(|p| p.iter().map(|&v| to_world(pose, v)).collect())
+        .collect()
+}
+
 /// The world pose of equivalent `e` for a goal at `goal`.
 pub fn equivalent_pose(goal: Pose, e: &Equivalent) -> Pose {
     let p = to_world(goal, [e.offset[0], e.offset[1]]);
@@ -124,5 +171,11 @@ mod tests {
         let p = equivalent_pose(g, &e[1]);
         assert!((p[0] - 100.0).abs() < 1e-9 && (p[1] - 50.0).abs() < 1e-9);
         assert!((p[2] - 0.5 - e[1].offset[2]).abs() < 1e-15);
+        // The turn-only search finds the same half turn at the goal itself.
+        let t = turn_equivalents(&bar, g, 0.96);
+        assert_eq!(t.len(), 2, "{t:?}");
+        assert_eq!(t[0], g);
+        assert!((t[1][2] - g[2] - std::f64::consts::PI).abs() < 1e-6);
+        assert_eq!(turn_equivalents(&ell, g, 0.96).len(), 1);
     }
 }

@@ -4,13 +4,13 @@
 
 use pushbench_planar::coverage::coverage;
 use pushbench_planar::geometry::{Point, Pose};
-use pushbench_planar::symmetry::{equivalent_pose, equivalents};
+use pushbench_planar::symmetry::turn_equivalents;
 
 use super::shape::BlockShape;
 
 /// Coverage a symmetric copy of the goal must reach to count as another goal (the adapter
 /// stops on coverage, so an equivalent must nearly succeed by itself: see
-/// [`pushbench_planar::symmetry::equivalents`]).
+/// [`pushbench_planar::symmetry`]).
 pub const EQUIVALENT_COVERAGE: f64 = 0.96;
 
 /// The goal and its symmetric equivalents.
@@ -23,15 +23,11 @@ pub struct GoalSet {
 }
 
 impl GoalSet {
-    /// The goal set of `shape` for the centre-of-mass goal pose `goal`: the equivalents of the
-    /// shape's pieces (centre-of-mass frame) turned about the centre of mass.
+    /// The goal set of `shape` for the centre-of-mass goal pose `goal`: the goal turned about
+    /// the centre of mass wherever it covers its own footprint nearly as well.
     pub fn new(shape: &BlockShape, goal: Pose) -> GoalSet {
-        let poses = equivalents(&shape.pieces, [0.0, 0.0], EQUIVALENT_COVERAGE)
-            .iter()
-            .map(|e| equivalent_pose(goal, e))
-            .collect();
         GoalSet {
-            poses,
+            poses: turn_equivalents(&shape.pieces, goal, EQUIVALENT_COVERAGE),
             pieces: shape.pieces_world(goal),
         }
     }
