@@ -12,7 +12,8 @@
 use mujoco_rs::prelude::*;
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion};
 use pushbench_planar::constants::{PUSHER_RADIUS_PX, WALL_INNER};
-use pushbench_planar::geometry::{Point, point_in_ring, transform_point};
+use pushbench_planar::geometry::{Point, transform_point};
+use pushbench_planar::polygon::point_in_ring;
 use pushbench_sim::block::BlockGeometry;
 use pushbench_sim::coverage::{overlap_area, pieces_area};
 use pushbench_sim::env::{Env, EnvConfig, Task, python_mod, validate_action};
