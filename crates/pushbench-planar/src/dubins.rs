@@ -19,10 +19,20 @@
 //! `(r×n)/(I/m)` set by where along the face the disc sits, so the face's reachable contact
 //! offsets give the two radii ([`crate::push_model`]). [`Arc`] lists and [`sample_arcs`] let a
 //! caller extend a word with further pieces (a straight lead-in, a single staged arc).
+//!
+//! Two constructions of the words live here, each with its own way of moving along an arc,
+//! because each controller's figures were measured with its own rounding (a last-bit change
+//! moves every episode of the contact controller, which replays Chipmunk to 0.001 px, and the
+//! chaotic ones of the Dubins method):
+//! - [`DubinsPath`] (the Dubins method's): per-word tangent constructions, every candidate
+//!   checked by integrating it to the goal, moved along by [`advance`];
+//! - [`signed_words`] (the `contact` controller's): signed radii (left > 0, right < 0), one
+//!   tangent formula for the four CSC words and a circle intersection for CCC, moved along by
+//!   [`advance_mid`].
 
 use std::f64::consts::TAU;
 
-use crate::geometry::{Point, Pose, angle_of, mod_two_pi, wrap_angle};
+use crate::geometry::{Point, Pose, add, angle_of, mod_two_pi, norm, perp, scale, sub, wrap_angle};
 
 /// One piece of a Dubins word.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -257,20 +267,10 @@ pub struct Arc {
     pub length_px: f64,
 }
 
-/// The pose reached `s_px` along the pieces `arcs` from `start` (at most their total length:
-/// the walk stops where they end).
+/// The pose reached `s_px` along the pieces `arcs` from `start` by [`advance`] (at most their
+/// total length: the walk stops where they end).
 pub fn sample_arcs(start: Pose, arcs: &[Arc], s_px: f64) -> Pose {
-    let mut pose = start;
-    let mut left = s_px;
-    for arc in arcs {
-        let d = left.min(arc.length_px);
-        pose = advance(pose, arc.curvature_per_px, d);
-        left -= d;
-        if left <= 0.0 {
-            break;
-        }
-    }
-    pose
+    sample_arcs_with(start, arcs, s_px, advance).0
 }
 
 /// Signed curvature of the piece at arc length `s_px` along `arcs` (that of the last piece
@@ -284,6 +284,28 @@ pub fn curvature_at(arcs: &[Arc], s_px: f64) -> f64 {
         }
     }
     0.0
+}
+
+/// The pose reached `s_px` along the pieces `arcs` from `start`, each piece moved along by
+/// `step` ([`advance`] or [`advance_mid`]), and the travel left over beyond their end (0 when
+/// `s_px` is at most their total length).
+pub fn sample_arcs_with(
+    start: Pose,
+    arcs: &[Arc],
+    s_px: f64,
+    step: fn(Pose, f64, f64) -> Pose,
+) -> (Pose, f64) {
+    let mut pose = start;
+    let mut left = s_px;
+    for arc in arcs {
+        let d = left.min(arc.length_px);
+        pose = step(pose, arc.curvature_per_px, d);
+        left -= d;
+        if left <= 0.0 {
+            break;
+        }
+    }
+    (pose, left)
 }
 
 /// Moves a pose `d_px` along a path of constant curvature `kappa` (1/px).
@@ -377,6 +399,133 @@ fn solve_word(start: Pose, goal: Pose, rl: f64, rr: f64, word: Word) -> [Option<
             out
         }
     }
+}
+
+/// [`advance`] as the `contact` controller rounds it: below a turn of 1e-9 rad a straight
+/// chord at the mid heading, otherwise `sin(h + κl)·r − sin(h)·r` (and the same for cos) with
+/// `r = 1/κ`.
+pub fn advance_mid(pose: Pose, kappa: f64, l_px: f64) -> Pose {
+    let d = kappa * l_px;
+    let h = pose[2];
+    let (dx, dy) = if d.abs() < 1e-9 {
+        let (s, c) = (h + 0.5 * d).sin_cos();
+        (l_px * c, l_px * s)
+    } else {
+        let r = 1.0 / kappa;
+        (
+            (h + d).sin() * r - h.sin() * r,
+            -(h + d).cos() * r + h.cos() * r,
+        )
+    };
+    [pose[0] + dx, pose[1] + dy, h + d]
+}
+
+/// Every CSC and CCC word from `start` to `goal` by the `contact` controller's construction
+/// (unsorted; CCC words give two solutions each): signed radii, `left_px > 0` for turns of
+/// increasing heading and `right_px < 0` for the others; an infinite radius marks a turning
+/// sense the car does not have, and the words needing it are skipped. Pieces carry curvature
+/// `1/r` (0 for the straights); sample them with [`advance_mid`].
+pub fn signed_words(start: Pose, goal: Pose, left_px: f64, right_px: f64) -> Vec<(Word, [Arc; 3])> {
+    let (l, r) = (left_px, right_px);
+    let mut out = Vec::with_capacity(8);
+    let csc_words = [Word::Lsl, Word::Lsr, Word::Rsl, Word::Rsr];
+    for (w, (r1, r2)) in csc_words.into_iter().zip([(l, l), (l, r), (r, l), (r, r)]) {
+        if r1.is_finite()
+            && r2.is_finite()
+            && let Some(arcs) = signed_csc(start, goal, r1, r2)
+        {
+            out.push((w, arcs));
+        }
+    }
+    if l.is_finite() && r.is_finite() {
+        out.extend(signed_ccc(start, goal, l, r, l).map(|a| (Word::Lrl, a)));
+        out.extend(signed_ccc(start, goal, r, l, r).map(|a| (Word::Rlr, a)));
+    }
+    out
+}
+
+/// Centre of the turning circle of signed radius `rho` of `pose`: `p + rho·perp(heading)`.
+fn signed_centre(pose: Pose, rho: f64) -> Point {
+    let heading = [pose[2].cos(), pose[2].sin()];
+    add([pose[0], pose[1]], scale(perp(heading), rho))
+}
+
+/// Angle swept turning from `from` to `to` in direction `sign` (+1 increasing), in [0, 2π).
+fn sweep(from: f64, to: f64, sign: f64) -> f64 {
+    let mut d = (sign * (to - from)) % TAU;
+    if d < 0.0 {
+        d += TAU;
+    }
+    if d > TAU - 1e-9 { 0.0 } else { d }
+}
+
+/// A turn of signed radius `r` over `length_px`.
+fn signed_arc(r: f64, length_px: f64) -> Arc {
+    Arc {
+        curvature_per_px: 1.0 / r,
+        length_px,
+    }
+}
+
+fn signed_csc(start: Pose, goal: Pose, r1: f64, r2: f64) -> Option<[Arc; 3]> {
+    let c1 = signed_centre(start, r1);
+    let c2 = signed_centre(goal, r2);
+    let dvec = sub(c2, c1);
+    let d = norm(dvec);
+    let diff = r2 - r1;
+    if d < diff.abs() || d < 1e-12 {
+        return None;
+    }
+    let alpha = angle_of(dvec) - (diff / d).asin();
+    let straight = (d * d - diff * diff).max(0.0).sqrt();
+    let a1 = sweep(start[2], alpha, r1.signum());
+    let a2 = sweep(alpha, goal[2], r2.signum());
+    Some([
+        signed_arc(r1, r1.abs() * a1),
+        Arc {
+            curvature_per_px: 0.0,
+            length_px: straight,
+        },
+        signed_arc(r2, r2.abs() * a2),
+    ])
+}
+
+fn signed_ccc(
+    start: Pose,
+    goal: Pose,
+    r1: f64,
+    r2: f64,
+    r3: f64,
+) -> impl Iterator<Item = [Arc; 3]> {
+    let c1 = signed_centre(start, r1);
+    let c3 = signed_centre(goal, r3);
+    let a = (r2 - r1).abs();
+    let b = (r3 - r2).abs();
+    let dvec = sub(c3, c1);
+    let d = norm(dvec);
+    let feasible = !(d < 1e-12 || d > a + b || d < (a - b).abs());
+    let sides: &[f64] = if feasible { &[1.0, -1.0] } else { &[] };
+    sides.iter().map(move |&side| {
+        // Intersection of |x − c1| = a and |x − c3| = b.
+        let along = (a * a - b * b + d * d) / (2.0 * d);
+        let h = (a * a - along * along).max(0.0).sqrt();
+        let ex = scale(dvec, 1.0 / d);
+        let base = add(c1, scale(ex, along));
+        let c2 = add(base, scale(perp(ex), side * h));
+        // Heading at the tangency of circles i and j: J·u = (cj − ci)/(ρj − ρi).
+        let ju1 = scale(sub(c2, c1), 1.0 / (r2 - r1));
+        let ju2 = scale(sub(c3, c2), 1.0 / (r3 - r2));
+        let h1 = angle_of([ju1[1], -ju1[0]]);
+        let h2 = angle_of([ju2[1], -ju2[0]]);
+        let s1 = sweep(start[2], h1, r1.signum());
+        let s2 = sweep(h1, h2, r2.signum());
+        let s3 = sweep(h2, goal[2], r3.signum());
+        [
+            signed_arc(r1, r1.abs() * s1),
+            signed_arc(r2, r2.abs() * s2),
+            signed_arc(r3, r3.abs() * s3),
+        ]
+    })
 }
 
 /// A full turn, px, for radius `r_px` (handy for bounds in tests and callers).

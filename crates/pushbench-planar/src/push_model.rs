@@ -11,6 +11,10 @@
 //! circular arc in SE(2), whose end pose [`advance`] gives exactly. Mass itself cancels; only
 //! the centre of gravity and `I/m` matter, and the pusher travels `1 + arm²/(I/m)` px along
 //! the normal per px of CoG travel.
+//!
+//! The arc is integrated in two forms, each rounding as a controller's figures were measured:
+//! [`advance`] (the MPC's, per px of CoG travel, forwards or backwards) and [`push_arc`] (the
+//! contact controller's, per px of pusher travel, as a chord at the mid heading).
 
 use crate::geometry::{
     Point, Pose, add, cross, dot, pose_from_point, rotate, scale, sub, to_world,
@@ -77,7 +81,9 @@ pub fn advance(pose: Pose, cog: Point, tw: &PushTwist, ell_px: f64) -> Pose {
 
 /// The origin pose after a push of `travel_px` of pusher travel along the normal, with the
 /// body-frame contact point `contact` and push direction `normal_in` (unit, into the block)
-/// held fixed: [`advance`] by `travel_px / normal_gain` px of CoG travel.
+/// held fixed: the arc of [`advance`] by `travel_px / normal_gain` px of CoG travel, computed
+/// as the CoG's chord `R(θ + Δθ/2)·v·travel·sinc(Δθ/2)` with the twist per px of pusher travel
+/// `v = n/(1 + arm²/k)`, `ω = arm/k/(1 + arm²/k)` (the contact controller's rounding).
 pub fn push_arc(
     inertia: &Inertia,
     pose: Pose,
@@ -85,8 +91,25 @@ pub fn push_arc(
     normal_in: Point,
     travel_px: f64,
 ) -> Pose {
-    let tw = push_twist(contact, scale(normal_in, -1.0), inertia);
-    advance(pose, inertia.cog, &tw, travel_px / tw.normal_gain)
+    let arm_px = cross(sub(contact, inertia.cog), normal_in);
+    let k = inertia.inertia_ratio_px2;
+    let lambda = 1.0 / (1.0 + arm_px * arm_px / k);
+    let v_cog = scale(normal_in, lambda);
+    let omega_rad_per_px = lambda * arm_px / k;
+    let g0 = to_world(pose, inertia.cog);
+    let dtheta = omega_rad_per_px * travel_px;
+    let mid = pose[2] + 0.5 * dtheta;
+    let chord = scale(rotate(v_cog, mid), travel_px * sinc(0.5 * dtheta));
+    pose_from_point(add(g0, chord), inertia.cog, pose[2] + dtheta)
+}
+
+/// `sin(x)/x`, stable near zero.
+fn sinc(x: f64) -> f64 {
+    if x.abs() < 1e-6 {
+        1.0 - x * x / 6.0
+    } else {
+        x.sin() / x
+    }
 }
 
 /// World velocity of the body point `b` per px of CoG travel under `tw` at angle `theta_rad`
@@ -170,6 +193,19 @@ mod tests {
         let back = advance(exact, inr.cog, &tw, -80.0);
         for i in 0..3 {
             assert!((back[i] - start[i]).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn both_integrations_trace_the_same_arc() {
+        let p = tee();
+        let (c, n) = ([35.0, 0.0], [0.0, 1.0]);
+        let tw = push_twist(c, [0.0, -1.0], &p);
+        let pose = [150.0, 260.0, -0.7];
+        let a = push_arc(&p, pose, c, n, 90.0);
+        let b = advance(pose, p.cog, &tw, 90.0 / tw.normal_gain);
+        for i in 0..3 {
+            assert!((a[i] - b[i]).abs() < 1e-9, "{a:?} vs {b:?}");
         }
     }
 

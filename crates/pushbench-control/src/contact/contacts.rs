@@ -88,7 +88,7 @@ impl FaceContact {
         let k = params.inertia_ratio_px2;
         Some(Radii {
             left_px: k / hi,
-            right_px: -k / lo,
+            right_px: k / lo,
         })
     }
 

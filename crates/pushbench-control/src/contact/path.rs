@@ -1,9 +1,9 @@
 //! The path the block's centre of gravity follows while one face is pushed: a Dubins word of
-//! [`pushbench_planar::dubins`] (the face is a "pushed car" whose left and right radii come
-//! from the face's reachable moment arms), possibly extended by a straight lead-in, or a
-//! single staged arc.
+//! [`pushbench_planar::dubins::signed_words`] (the face is a "pushed car" whose left and right
+//! radii come from the face's reachable moment arms), possibly extended by a straight lead-in,
+//! or a single staged arc; moved along by [`pushbench_planar::dubins::advance_mid`].
 
-use pushbench_planar::dubins::{self, Arc, DubinsPath, Word};
+use pushbench_planar::dubins::{self, Arc, Word};
 use pushbench_planar::geometry::Point;
 
 /// A planar car pose: position (px) and heading (rad).
@@ -29,16 +29,16 @@ impl CarPose {
 
     /// The pose `l_px` further along a path of constant curvature `kappa` (1/px).
     pub fn advanced(self, kappa: f64, l_px: f64) -> CarPose {
-        CarPose::of(dubins::advance(self.pose(), kappa, l_px))
+        CarPose::of(dubins::advance_mid(self.pose(), kappa, l_px))
     }
 }
 
-/// Turning radii of a pushed car, px (both positive).
+/// Turning radii of a pushed car, px: `left_px > 0` (heading increasing), `right_px < 0`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Radii {
-    /// Smallest radius turning toward increasing heading, px.
+    /// Smallest radius turning toward increasing heading, px (> 0).
     pub left_px: f64,
-    /// Smallest radius turning the other way, px.
+    /// Smallest radius turning the other way, px, as a negative number.
     pub right_px: f64,
 }
 
@@ -59,11 +59,11 @@ impl CarPath {
 
     /// The pose reached after `s_px` along the path from `start` (straight on beyond its end).
     pub fn sample(&self, start: CarPose, s_px: f64) -> CarPose {
-        let s = s_px.max(0.0);
-        let len = self.length_px();
-        let at = CarPose::of(dubins::sample_arcs(start.pose(), &self.arcs, s.min(len)));
-        if s > len {
-            at.advanced(0.0, s - len)
+        let (at, left) =
+            dubins::sample_arcs_with(start.pose(), &self.arcs, s_px.max(0.0), dubins::advance_mid);
+        let at = CarPose::of(at);
+        if left > 0.0 {
+            at.advanced(0.0, left)
         } else {
             at
         }
@@ -80,20 +80,14 @@ impl CarPath {
     }
 }
 
-impl From<DubinsPath> for CarPath {
-    fn from(p: DubinsPath) -> CarPath {
-        CarPath {
-            arcs: p.arcs().to_vec(),
-            word: Some(p.word()),
-        }
-    }
-}
-
-/// Every Dubins candidate from `start` to `goal` (unsorted; each checked to end at the goal).
+/// Every Dubins candidate from `start` to `goal` (unsorted).
 pub fn candidates(start: CarPose, goal: CarPose, radii: Radii) -> Vec<CarPath> {
-    DubinsPath::all_lr(start.pose(), goal.pose(), radii.left_px, radii.right_px)
+    dubins::signed_words(start.pose(), goal.pose(), radii.left_px, radii.right_px)
         .into_iter()
-        .map(CarPath::from)
+        .map(|(word, arcs)| CarPath {
+            arcs: arcs.to_vec(),
+            word: Some(word),
+        })
         .collect()
 }
 
@@ -110,7 +104,7 @@ mod tests {
     fn every_candidate_ends_at_the_goal_and_runs_straight_on() {
         let radii = Radii {
             left_px: 60.0,
-            right_px: 45.0,
+            right_px: -45.0,
         };
         let goal = CarPose {
             p: [30.0, 40.0],

@@ -448,7 +448,12 @@ fn approach_step(
         let plan = then_push_px.map(|len| {
             let k = ctx.model.params.inertia_ratio_px2;
             let tau = face.tau(t_px);
-            let curvature = if tau.abs() > 1e-9 { tau / k } else { 0.0 };
+            // Curvature of radius k/τ (the contact's radius form: `1/(k/τ)`, not `τ/k`).
+            let curvature = if tau.abs() > 1e-9 {
+                1.0 / (k / tau)
+            } else {
+                0.0
+            };
             FollowPlan {
                 start: planner::car_pose(&ctx.model.params, s.pose, face),
                 path: CarPath {
