@@ -3,7 +3,9 @@
 //! convex pieces are `pushbench_planar::polygon`'s (the letters' own).
 
 use pushbench_planar::geometry::{Point, dist};
-use pushbench_planar::polygon::{douglas_peucker, point_in_ring, signed_area, simplify_ring};
+use pushbench_planar::polygon::{
+    douglas_peucker_anchored, point_in_ring, signed_area, simplify_ring,
+};
 
 /// Closed iso-contours of `field` (row-major, `w × h`, pixel centres at integer coordinates)
 /// at `level`, in image coordinates. The field is treated as below `level` outside the image,
@@ -206,8 +208,10 @@ fn fit_line(points: &[Point]) -> (Point, Point) {
     (c, [angle.cos(), angle.sin()])
 }
 
-/// A staircase-free polygon from a fine contour: Douglas–Peucker at `tol` picks the
-/// corners ([`douglas_peucker`]), then every edge is replaced by the least-squares line
+/// A staircase-free polygon from a fine contour: Douglas–Peucker at `tol` between the
+/// contour's two mutually farthest vertices picks the corners ([`douglas_peucker_anchored`]:
+/// the farthest pair are true corners, where the leftmost vertex of a chamfered corner need
+/// not be), then every edge is replaced by the least-squares line
 /// through the contour points it stands for and the corners become the intersections of
 /// neighbouring lines.
 ///
@@ -219,11 +223,20 @@ pub fn regularize_ring(ring: &[Point], tol: f64) -> Vec<Point> {
     if n < 6 {
         return ring.to_vec();
     }
-    let idx: Vec<usize> = douglas_peucker(ring, tol)
-        .iter()
-        .enumerate()
-        .filter(|(_, k)| **k)
-        .map(|(i, _)| i)
+    // The vertex farthest from the first one, and the vertex farthest from that.
+    let farthest_from = |a: usize| {
+        (0..n)
+            .filter(|&i| i != a)
+            .max_by(|&i, &j| dist(ring[i], ring[a]).total_cmp(&dist(ring[j], ring[a])))
+            .unwrap_or(a)
+    };
+    let start = farthest_from(0);
+    let far = farthest_from(start);
+    let keep = douglas_peucker_anchored(ring, start, far, tol);
+    // Corners in ring order from `start`.
+    let idx: Vec<usize> = (0..n)
+        .map(|k| (start + k) % n)
+        .filter(|&i| keep[i])
         .collect();
     let m = idx.len();
     if m < 3 {

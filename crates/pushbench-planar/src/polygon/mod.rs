@@ -33,7 +33,7 @@ pub use segment::{
     closest_on_segment, orient, segment_distance, segment_segment_distance,
     segment_segment_distance_hypot, segments_cross, segments_touch, turn_cosine, turn_sine,
 };
-pub use simplify::{douglas_peucker, simplify_ring, simplify_rings};
+pub use simplify::{douglas_peucker, douglas_peucker_anchored, simplify_ring, simplify_rings};
 pub use with_holes::{Closest, Polygon};
 
 /// Why a polygon could not be simplified or decomposed (the input was not a valid polygon

@@ -34,10 +34,8 @@ fn farthest(ring: &[Point], s: usize, e: usize) -> Option<(usize, f64)> {
 /// from it; no topology check (see [`simplify_rings`] for that).
 pub fn douglas_peucker(ring: &[Point], tol: f64) -> Vec<bool> {
     let n = ring.len();
-    let mut keep = vec![false; n];
     if n <= 3 {
-        keep.iter_mut().for_each(|k| *k = true);
-        return keep;
+        return vec![true; n];
     }
     // Anchors: the leftmost (then topmost) vertex, and the vertex farthest from it.
     let a = (0..n)
@@ -50,6 +48,25 @@ pub fn douglas_peucker(ring: &[Point], tol: f64) -> Vec<bool> {
             di.total_cmp(&dj).then(j.cmp(&i))
         })
         .unwrap_or(0);
+    let mut keep = douglas_peucker_anchored(ring, a, b, tol);
+    if keep.iter().filter(|&&k| k).count() < 3 {
+        let extra = [farthest(ring, a, b), farthest(ring, b, a)]
+            .into_iter()
+            .flatten()
+            .max_by(|x, y| x.1.total_cmp(&y.1));
+        if let Some((i, _)) = extra {
+            keep[i] = true;
+        }
+    }
+    keep
+}
+
+/// Douglas–Peucker of a closed ring between the anchor vertices `a` and `b` (both kept), each
+/// of the two arcs between them split at its vertex farthest from the chord while that is
+/// more than `tol` px away: which vertices to keep. [`douglas_peucker`] picks its anchors
+/// itself; a caller that knows two corners (the farthest pair of a contour) passes them.
+pub fn douglas_peucker_anchored(ring: &[Point], a: usize, b: usize, tol: f64) -> Vec<bool> {
+    let mut keep = vec![false; ring.len()];
     keep[a] = true;
     keep[b] = true;
     let mut stack = vec![(a, b), (b, a)];
@@ -60,15 +77,6 @@ pub fn douglas_peucker(ring: &[Point], tol: f64) -> Vec<bool> {
             keep[i] = true;
             stack.push((s, i));
             stack.push((i, e));
-        }
-    }
-    if keep.iter().filter(|&&k| k).count() < 3 {
-        let extra = [farthest(ring, a, b), farthest(ring, b, a)]
-            .into_iter()
-            .flatten()
-            .max_by(|x, y| x.1.total_cmp(&y.1));
-        if let Some((i, _)) = extra {
-            keep[i] = true;
         }
     }
     keep
