@@ -120,7 +120,10 @@ fn run(task: Task, seed: u64, vis: Visibility, random_goal: bool, verbose: bool)
             break;
         }
     }
-    if let (Some(est), Ok(g)) = (ctrl.inertia_estimate(), task.block()) {
+    if let (Some(est), Ok(g)) = (
+        ctrl.inertia_estimate(),
+        pushbench_sim::block::for_task(task),
+    ) {
         let dc = (est.cog[0] - g.center_of_gravity[0]).hypot(est.cog[1] - g.center_of_gravity[1]);
         let truth = g.moment / g.mass;
         out.ident = Some((dc, (est.rho2_px2 - truth).abs() / truth));

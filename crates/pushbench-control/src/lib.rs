@@ -6,6 +6,7 @@
 //! - [`controller`]: the `Controller` trait and observation types.
 //! - [`registry`]: controllers by name (`--controller NAME`), and the default one.
 //! - [`trivial`]: `hold` and `random`, baselines that exercise the harness.
+//! - [`scripted`]: a scripted pusher and a greedy position controller (frames for vision).
 //! - [`protocol`]: the JSON-lines policy protocol (both directions).
 //! - [`external`]: a controller in another process, over that protocol.
 //! - [`contact`]: the Push-T geometric contact controller (plan → approach → push → retreat).
@@ -13,6 +14,7 @@
 //! - [`perception`], [`vision`]: pose estimation from RGB frames, and the wrapper that feeds it
 //!   to a state controller.
 //! - [`mpc`]: receding-horizon MPC over push primitives (Push-Alphabet and Push-T).
+//! - [`pusher`]: the pusher drive a controller assumes (the spec's, or gym_pusht's).
 
 pub mod contact;
 pub mod controller;
@@ -21,7 +23,9 @@ pub mod external;
 pub mod mpc;
 pub mod perception;
 pub mod protocol;
+pub mod pusher;
 pub mod registry;
+pub mod scripted;
 pub mod trivial;
 pub mod vision;
 

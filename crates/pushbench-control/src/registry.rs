@@ -6,7 +6,7 @@
 
 use std::time::Duration;
 
-use pushbench_sim::env::Task;
+use pushbench_sim::task::Task;
 
 use crate::controller::{ControlError, Controller, ObsKind};
 use crate::external::{DEFAULT_TIMEOUT_MS, ExternalController};

@@ -6,17 +6,16 @@
 //!   of the episode's first observation, so it is deterministic per episode without any
 //!   episode seed in the task specification.
 
-use pushbench_sim::render::Rgb8Image;
+use pushbench_planar::constants::ARENA_SIDE_PX;
+use pushbench_sim::render::{ROYAL_BLUE, Rgb8Image};
 use pushbench_sim::spec::TaskSpec;
 
 use crate::controller::{Action, ControlError, Controller, ObsKind, Observation};
 
 /// gym_pusht's pusher colour (pygame's `RoyalBlue`), how `hold` finds the pusher in a frame.
-const PUSHER_RGB: [u8; 3] = [65, 105, 225];
+const PUSHER_RGB: [u8; 3] = ROYAL_BLUE;
 /// Largest summed |channel difference| still counted as pusher colour (resizing blends edges).
 const PUSHER_RGB_TOLERANCE: u32 = 60;
-/// Side of the square arena both observations describe, px.
-const ARENA_SIDE_PX: f64 = 512.0;
 
 /// Keeps the pusher where it was at the first observation of the episode.
 #[derive(Debug, Default)]

@@ -5,10 +5,10 @@
 use pushbench_control::contact::geom::{add, rotate, scale, sub, to_world};
 use pushbench_control::contact::identify::{Identifier, IdentifyConfig, Sample};
 use pushbench_control::contact::model::{BlockParams, ModelState, QuasiStaticModel, push_arc};
-use pushbench_control::contact::pusher::{PusherModel, PusherState};
 use pushbench_control::contact::shape::BlockShape;
-use pushbench_control::contact::twin::Twin;
+use pushbench_planar::pusher::{PusherModel, PusherState};
 use pushbench_sim::env::{Env, EnvConfig, Task};
+use pushbench_sim::physics::{PhysicsWorld, WorldParts};
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
 const TRUE: BlockParams = BlockParams {
@@ -25,7 +25,7 @@ fn model(params: BlockParams) -> QuasiStaticModel {
     QuasiStaticModel {
         shape: tee_shape(),
         params,
-        pusher: PusherModel::gym(),
+        pusher: PusherModel::gym_pusht(),
     }
 }
 
@@ -43,8 +43,15 @@ fn push_top_face(x_px: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
         pose,
         ..Default::default()
     };
-    let mut twin = Twin::new(&m.shape, &m.params, m.pusher, 2.0);
-    twin.set_state(s.pusher, pose);
+    // The twin: a physics world built from the model's own parts (mass 1).
+    let parts = WorldParts::in_arena(
+        m.shape.piece_vertices.clone(),
+        1.0,
+        m.params.inertia_ratio_px2,
+        m.params.cog,
+        m.pusher,
+    );
+    let mut twin = PhysicsWorld::build(&parts, pose, s.pusher);
     for k in 1..=6 {
         let a = add(start, scale(dir, 8.0 * k as f64));
         s = m.step(&s, a).0;
@@ -59,7 +66,7 @@ fn push_top_face(x_px: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
         env.step(add(start, scale(dir, 8.0 * k as f64))).unwrap();
     }
     let o = env.obs();
-    (s.pose, twin.pose(), [o[2], o[3], o[4]])
+    (s.pose, twin.block_pose(), [o[2], o[3], o[4]])
 }
 
 #[test]

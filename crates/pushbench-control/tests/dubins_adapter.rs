@@ -5,11 +5,11 @@ use pushbench_control::dubins::adapter::approach::ApproachPlanner;
 use pushbench_control::dubins::adapter::contacts::contact_sites;
 use pushbench_control::dubins::adapter::goal::GoalSet;
 use pushbench_control::dubins::adapter::identify::{Probe, fit_gain};
-use pushbench_control::dubins::adapter::pusher::PusherModel;
 use pushbench_control::dubins::adapter::shape::BlockShape;
 use pushbench_control::dubins::algorithm::se2::{integrate_body_twist, norm, sub, to_body};
 use pushbench_control::dubins::{by_name, direct, refined};
 use pushbench_control::{ControlError, Controller, Observation};
+use pushbench_planar::pusher::PusherState;
 use pushbench_sim::env::{Env, EnvConfig, Task};
 use pushbench_sim::render::Rgb8Image;
 use pushbench_sim::spec::{ShapeSpec, TaskSpec, Visibility};
@@ -188,21 +188,24 @@ fn approach_routes_keep_clear_of_the_letter() {
 #[test]
 fn pusher_model_matches_the_world_and_inverts() {
     let s = spec('L', Visibility::Full);
-    let m = PusherModel::from_spec(&s);
+    let m = pushbench_control::pusher::from_spec(&s, 15.0);
     let mut env = Env::new(EnvConfig::benchmark(Task::Alphabet('L'))).unwrap();
     // Pusher far from the block: free PD motion.
     env.reset_to_state([60.0, 60.0, 300.0, 300.0, 0.0], Some(0))
         .unwrap();
-    let (mut p, mut v) = ([60.0, 60.0], [0.0, 0.0]);
+    let mut st = PusherState {
+        p: [60.0, 60.0],
+        v: [0.0, 0.0],
+    };
     for target in [[90.0, 70.0], [120.0, 40.0], [100.0, 100.0]] {
-        let (pp, vv) = m.predict(p, v, target);
+        let next = m.predict(st, target);
         let o = env.step(target).unwrap().obs;
-        assert!(norm(sub(pp, [o[0], o[1]])) < 1e-9);
-        (p, v) = (pp, vv);
+        assert!(norm(sub(next.p, [o[0], o[1]])) < 1e-9);
+        st = next;
     }
     // The inverse with no velocity weight lands exactly on the requested position.
-    let a = m.target(p, v, [110.0, 95.0], [0.0, 0.0], 0.0);
-    assert!(norm(sub(m.predict(p, v, a).0, [110.0, 95.0])) < 1e-9);
+    let a = m.action_for(st, [110.0, 95.0], [0.0, 0.0], 0.0);
+    assert!(norm(sub(m.predict(st, a).p, [110.0, 95.0])) < 1e-9);
 }
 
 #[test]

@@ -67,12 +67,11 @@ fn corner_push_follows_limit_surface() {
 #[test]
 fn step_model_predicts_the_world() {
     use pushbench_control::dubins::adapter::command::StepModel;
-    use pushbench_control::dubins::adapter::pusher::PusherModel;
     for letter in ['L', 'B', 'W'] {
         let task = Task::Alphabet(letter);
         let spec = TaskSpec::for_task(task, Visibility::Full).unwrap();
         let shape = BlockShape::from_spec(&spec).unwrap();
-        let pm = PusherModel::from_spec(&spec);
+        let pm = pushbench_control::pusher::from_spec(&spec, 15.0);
         let model = StepModel {
             shape: &shape,
             pusher: &pm,

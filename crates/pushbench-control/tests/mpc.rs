@@ -7,11 +7,11 @@ use pushbench_control::mpc::contacts::ContactSet;
 use pushbench_control::mpc::executor::{ExecParams, PushCtx, PushState};
 use pushbench_control::mpc::geom::to_world;
 use pushbench_control::mpc::model::{Inertia, advance};
-use pushbench_control::mpc::pusher::PusherModel;
-use pushbench_control::mpc::twin::TwinSpec;
 use pushbench_control::mpc::{MpcController, rollout};
 use pushbench_control::{ControlError, Controller, Observation};
+use pushbench_planar::pusher::PusherModel;
 use pushbench_sim::env::{Env, EnvConfig, Task};
+use pushbench_sim::physics::WorldParts;
 use pushbench_sim::render::Rgb8Image;
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
@@ -96,7 +96,8 @@ fn shape_visibility_works_and_identifies_the_tee() {
     let used = r.ctrl.inertia_in_use().unwrap();
     assert_eq!(used, est);
     let m = r.ctrl.pusher_model().unwrap();
-    assert!((m.kp - 100.0).abs() < 1e-6 && (m.kv - 20.0).abs() < 1e-6);
+    let [kp, kv] = m.gains();
+    assert!((kp - 100.0).abs() < 1e-6 && (kv - 20.0).abs() < 1e-6);
 }
 
 #[test]
@@ -175,7 +176,7 @@ fn odd_but_finite_states_give_legal_actions() {
 #[test]
 fn arc_model_matches_the_twin() {
     for ch in ['E', 'S', 'O'] {
-        let g = Task::Alphabet(ch).block().unwrap();
+        let g = pushbench_sim::block::for_task(Task::Alphabet(ch)).unwrap();
         let block = Block::new(&g.exterior, &g.holes, &g.pieces);
         let contacts = ContactSet::new(&block.polygon, 15.0);
         let inertia = Inertia {
@@ -185,13 +186,13 @@ fn arc_model_matches_the_twin() {
         let cands = candidates::select(&contacts, &inertia, 15.0);
         let model = PusherModel::gym_pusht();
         let prm = ExecParams::default();
-        let twin = TwinSpec {
-            pieces: g.pieces.clone(),
-            mass: g.mass,
-            moment: g.moment,
-            cog: g.center_of_gravity,
-            pusher_radius_px: 15.0,
-        };
+        let twin = WorldParts::in_arena(
+            g.pieces.clone(),
+            g.mass,
+            g.moment,
+            g.center_of_gravity,
+            model,
+        );
         let d2 = |a: [f64; 3], b: [f64; 3]| block.pose_distance2(a, b);
         let ctx = PushCtx {
             contacts: &contacts,
@@ -208,7 +209,6 @@ fn arc_model_matches_the_twin() {
             let start = to_world(pose, contacts.all[c.contact].center);
             let out = rollout::run(
                 &twin,
-                &model,
                 &ctx,
                 [0.0, 0.0, 512.0, 512.0],
                 pose,

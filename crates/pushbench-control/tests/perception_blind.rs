@@ -1,40 +1,11 @@
 //! Blind visibility: the shape recovered from the frames, and poses tracked with it.
 
-use pushbench_control::perception::report::GreedyPositionController;
-use pushbench_control::perception::{AccuracyConfig, accuracy_report};
+use pushbench_control::scripted::GreedyPositionController;
 use pushbench_control::vision::wrap;
 use pushbench_control::{Controller, Observation};
 use pushbench_sim::env::{Env, EnvConfig, Task};
 use pushbench_sim::geometry::signed_area;
 use pushbench_sim::spec::{TaskSpec, Visibility};
-
-#[test]
-fn recovers_the_shape_and_tracks_it() {
-    let mut cfg = AccuracyConfig::all_tasks(96, 2, 16);
-    cfg.tasks = vec![
-        Task::PushT,
-        Task::Alphabet('B'),
-        Task::Alphabet('O'),
-        Task::Alphabet('W'),
-    ];
-    cfg.visibility = Visibility::Blind;
-    cfg.timing = false;
-    let report = accuracy_report(&cfg).unwrap();
-    println!("{}", report.markdown());
-    for r in &report.rows {
-        let q = r.shape.unwrap();
-        assert_eq!(q.failures, 0, "{}: recovery failed", r.name);
-        assert!(q.iou > 0.88 && q.mean_px < 1.5, "{}: {q:?}", r.name);
-        assert!(
-            r.all.median_px < 2.0 && r.all.median_deg < 1.0,
-            "{}: median {:.2} px {:.2}°",
-            r.name,
-            r.all.median_px,
-            r.all.median_deg
-        );
-        assert_eq!(r.failures, 0, "{}: unreadable frames", r.name);
-    }
-}
 
 #[test]
 fn blind_inner_controller_gets_a_shape_spec() {

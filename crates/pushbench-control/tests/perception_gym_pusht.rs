@@ -2,8 +2,8 @@
 //! the true state; see docs/vision.md for the recording script).
 
 use pushbench_control::perception::Perception;
-use pushbench_control::perception::report::pose_error;
 use pushbench_control::perception::template::ShapeTemplate;
+use pushbench_control::perception::template::pose_error;
 use pushbench_sim::env::Task;
 use pushbench_sim::render::Rgb8Image;
 use pushbench_sim::spec::{TaskSpec, Visibility};

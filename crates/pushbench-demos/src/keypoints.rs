@@ -32,7 +32,7 @@ pub type LocalKeypoints = [Point; N_KEYPOINTS];
 pub fn local_keypoints(task: Task) -> Result<&'static LocalKeypoints, pushbench_sim::SimError> {
     static TEE: OnceLock<LocalKeypoints> = OnceLock::new();
     static LETTERS: [OnceLock<LocalKeypoints>; 26] = [const { OnceLock::new() }; 26];
-    let block = task.block()?;
+    let block = pushbench_sim::block::for_task(task)?;
     Ok(match task {
         Task::PushT => TEE.get_or_init(|| compute(block, [256.0, 300.0])),
         Task::Alphabet(ch) => {
@@ -120,7 +120,7 @@ mod tests {
     #[test]
     fn tee_keypoints_lie_on_the_block_and_spread() {
         let kp = local_keypoints(Task::PushT).unwrap();
-        let block = Task::PushT.block().unwrap();
+        let block = pushbench_sim::block::for_task(Task::PushT).unwrap();
         for p in kp {
             // Within one pixel of a covered pixel (the uniform shift is < 1 px).
             let base = [p[0].floor(), p[1].floor()];

@@ -105,6 +105,12 @@ pub fn wrap_angle(a_rad: f64) -> f64 {
     a
 }
 
+/// `p` clamped into the box `[x_min, y_min, x_max, y_max]`, px.
+#[inline]
+pub fn clamp_to_box(p: Point, b: [f64; 4]) -> Point {
+    [p[0].clamp(b[0], b[2]), p[1].clamp(b[1], b[3])]
+}
+
 // ---- polygons ---------------------------------------------------------------------------
 
 /// Signed area (shoelace formula), px².

@@ -7,6 +7,8 @@
 //!
 //! - [`geometry`]: 2-D vectors, SE(2) poses, polygon area, centroid, inertia, clipping.
 //! - [`constants`]: the arena, walls, pusher radius, PD gains and timing of gym_pusht.
+//! - [`pusher`]: the PD-driven pusher disc, stepped as the world steps it and as a linear map.
 
 pub mod constants;
 pub mod geometry;
+pub mod pusher;

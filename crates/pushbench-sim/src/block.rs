@@ -1,6 +1,9 @@
 //! Block geometry as plain data: what becomes Chipmunk shapes, what coverage and rendering use.
 
+use crate::SimError;
 use crate::geometry::Point;
+use crate::letters;
+use crate::task::Task;
 
 /// The rigid block to push: gym_pusht's T or one Push-Alphabet letter.
 ///
@@ -24,6 +27,17 @@ pub struct BlockGeometry {
     pub moment: f64,
     /// Centre of gravity in the body frame, px.
     pub center_of_gravity: Point,
+}
+
+/// The block of a task: gym_pusht's T, or the letter's (errors on a letter outside A–Z).
+///
+/// The true geometry and mass properties: for the world and the harness. A controller gets
+/// them only through the task spec, redacted to its visibility level.
+pub fn for_task(task: Task) -> Result<&'static BlockGeometry, SimError> {
+    match task {
+        Task::PushT => Ok(tee()),
+        Task::Alphabet(ch) => letters::letter(ch),
+    }
 }
 
 /// gym_pusht's T: the bar 120×30 px on top of a 30×90 px stem, scale 30.

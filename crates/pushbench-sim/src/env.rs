@@ -5,19 +5,17 @@
 //! pushes from the ground truth and flags a block that escaped the arena.
 
 use crate::SimError;
-use crate::block::{BlockGeometry, tee};
+use crate::block::{self, BlockGeometry};
 use crate::chipmunk::DebugDrawCall;
-use crate::chipmunk::pose_local_to_world;
 use crate::coverage::{overlap_area, pieces_area};
 use crate::geometry::{Point, transform_point};
-use crate::letters;
 use crate::pushes::{PushCounter, surface_gap};
 use crate::render::{DrawOp, Renderer, Rgb8Image, light_color};
 use crate::rng::NumpyRng;
-use crate::world::{PUSHER_RADIUS_PX, World};
+use crate::world::World;
+use pushbench_planar::constants::PUSHER_RADIUS_PX;
 
-/// gym_pusht's goal pose `(256, 256, π/4)`: px, px, rad.
-pub const DEFAULT_GOAL: [f64; 3] = [256.0, 256.0, std::f64::consts::FRAC_PI_4];
+pub use crate::task::{DEFAULT_GOAL, Task};
 pub use pushbench_planar::constants::{ARENA, WALL_INNER};
 /// Largest accepted |action coordinate|, px: far beyond the arena, small enough that
 /// Chipmunk never sees a non-finite velocity (its debug build aborts on one).
@@ -25,66 +23,6 @@ pub const ACTION_LIMIT_PX: f64 = 1.0e6;
 /// Margin kept between a randomized goal's outline and the walls' inner faces, px: room for
 /// the pusher (diameter 30 px) to get behind the block.
 pub const RANDOM_GOAL_MARGIN_PX: f64 = 40.0;
-
-/// Which benchmark task: the block and its success rule.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Task {
-    /// gym_pusht's Push-T: the T block, success at coverage > 0.95, 300 steps.
-    PushT,
-    /// Push-Alphabet with one capital letter of DejaVu Sans: success at coverage ≥ 0.90, 720 steps.
-    Alphabet(char),
-}
-
-impl Task {
-    /// The block geometry of this task (errors on a letter outside A–Z).
-    pub fn block(&self) -> Result<&'static BlockGeometry, SimError> {
-        match *self {
-            Task::PushT => Ok(tee()),
-            Task::Alphabet(ch) => letters::letter(ch),
-        }
-    }
-
-    /// Coverage threshold of success (0.95 for Push-T, 0.90 for the alphabet).
-    pub fn success_coverage(&self) -> f64 {
-        match self {
-            Task::PushT => 0.95,
-            Task::Alphabet(_) => 0.90,
-        }
-    }
-
-    /// Whether `coverage` is a success: strictly above 0.95 for Push-T (gym_pusht's `>`),
-    /// at least 0.90 for the alphabet (the paper's "reaches 0.9").
-    pub fn is_success(&self, coverage: f64) -> bool {
-        match self {
-            Task::PushT => coverage > 0.95,
-            Task::Alphabet(_) => coverage >= 0.90,
-        }
-    }
-
-    /// The benchmark's step limit: 300 (gym_pusht's `max_episode_steps`) or 720.
-    pub fn default_max_steps(&self) -> u32 {
-        match self {
-            Task::PushT => 300,
-            Task::Alphabet(_) => 720,
-        }
-    }
-
-    /// Short name: `push-t` or `alphabet`.
-    pub fn kind_name(&self) -> &'static str {
-        match self {
-            Task::PushT => "push-t",
-            Task::Alphabet(_) => "alphabet",
-        }
-    }
-
-    /// The letter of an alphabet task.
-    pub fn letter(&self) -> Option<char> {
-        match *self {
-            Task::PushT => None,
-            Task::Alphabet(ch) => Some(ch),
-        }
-    }
-}
 
 /// How an environment is set up.
 #[derive(Debug, Clone, PartialEq)]
@@ -168,7 +106,7 @@ pub struct Env {
 impl Env {
     /// Builds an environment (reset it before use; it starts in gym_pusht's `_setup` state).
     pub fn new(config: EnvConfig) -> Result<Env, SimError> {
-        let block = config.task.block()?;
+        let block = block::for_task(config.task)?;
         let world = World::new(block);
         let mut env = Env {
             config,
@@ -273,12 +211,7 @@ impl Env {
 
     fn set_goal(&mut self, goal: [f64; 3]) {
         self.goal = goal;
-        self.goal_pieces = self
-            .world
-            .piece_vertices()
-            .iter()
-            .map(|p| pose_local_to_world([goal[0], goal[1]], goal[2], p))
-            .collect();
+        self.goal_pieces = self.world.goal_pieces(goal);
         self.goal_area = pieces_area(&self.goal_pieces);
     }
 

@@ -5,7 +5,8 @@
 //! observations, rewards, coverage and look, plus a simulator-side push counter.
 //!
 //! This crate knows nothing of controllers. Module map:
-//! - [`chipmunk`]: the only `unsafe` code: a small safe binding to Chipmunk 7.0.3.
+//! - `chipmunk` (private): the only `unsafe` code: a small safe binding to Chipmunk 7.0.3.
+//! - [`physics`]: a Chipmunk world built from plain parts (the env's world, controllers' twins).
 //! - [`rng`]: numpy's `SeedSequence` → `PCG64` → `Generator`, bit for bit.
 //! - [`geometry`]: re-export of `pushbench_planar::geometry`.
 //! - [`block`]: block geometry (gym_pusht's T, the alphabet letters) as plain data.
@@ -15,18 +16,21 @@
 //! - [`env`](mod@env): the gym-style environment: reset/step/observe/info.
 //! - [`pushes`]: the Schmitt-trigger push counter.
 //! - [`render`]: gym_pusht's pygame look and cv2 resize, in pure Rust.
+//! - [`task`]: the task enum (T or letter), its success rule, step limit and goal.
 //! - [`spec`]: the task specification handed to controllers.
 
 pub mod block;
-pub mod chipmunk;
+mod chipmunk;
 pub mod coverage;
 pub mod env;
 pub mod error;
 pub mod letters;
+pub mod physics;
 pub mod pushes;
 pub mod render;
 pub mod rng;
 pub mod spec;
+pub mod task;
 pub mod world;
 
 pub use error::SimError;

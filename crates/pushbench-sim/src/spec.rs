@@ -9,9 +9,11 @@
 use serde::{Deserialize, Serialize};
 
 use crate::SimError;
-use crate::env::{ARENA, EnvConfig, Task};
+use crate::block;
+use crate::env::EnvConfig;
 use crate::geometry::Point;
-use crate::world::{DT_S, PD_GAINS, PUSHER_RADIUS_PX, SUBSTEPS};
+use crate::task::{DEFAULT_GOAL, Task};
+use pushbench_planar::constants::{ARENA, DT_S, PD_GAINS, PUSHER_RADIUS_PX, SUBSTEPS};
 
 /// How much of the world a controller is told.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
@@ -115,7 +117,7 @@ impl TaskSpec {
         visibility: Visibility,
     ) -> Result<TaskSpec, SimError> {
         let task = config.task;
-        let block = task.block()?;
+        let block = block::for_task(task)?;
         let mut spec = TaskSpec {
             task: task.kind_name().to_string(),
             letter: task.letter().map(|c| c.to_string()),
@@ -156,11 +158,7 @@ impl TaskSpec {
 
     /// The benchmark spec of a task (fixed goal, default step limit).
     pub fn for_task(task: Task, visibility: Visibility) -> Result<TaskSpec, SimError> {
-        TaskSpec::new(
-            &EnvConfig::benchmark(task),
-            crate::env::DEFAULT_GOAL,
-            visibility,
-        )
+        TaskSpec::new(&EnvConfig::benchmark(task), DEFAULT_GOAL, visibility)
     }
 
     /// The task this spec describes.

@@ -1,33 +1,19 @@
 //! The physics world of gym_pusht: four walls, a kinematic pusher disc and the block, in
 //! Chipmunk, built and stepped with exactly the call sequence that `PushTEnv` makes through
 //! pymunk (so results match bit for bit, walls included).
+//!
+//! It is a [`PhysicsWorld`] built from the true block and gym_pusht's pusher drive, plus what
+//! the environment reads off it (Chipmunk's piece order, keypoints, the debug draw).
 
 use crate::block::BlockGeometry;
-use crate::chipmunk::{BodyId, DebugDrawCall, ShapeId, Space};
+use crate::chipmunk::{DebugDrawCall, pose_local_to_world};
 use crate::geometry::Point;
-
-pub use pushbench_planar::constants::{
-    DT_S, PD_GAINS, PUSHER_RADIUS_PX, SUBSTEPS, WALL_RADIUS_PX, WALLS,
-};
-
-/// pygame colour names used by gym_pusht, RGBA.
-pub mod colors {
-    /// Walls (`LightGray`).
-    pub const LIGHT_GRAY: [u8; 4] = [211, 211, 211, 255];
-    /// Pusher (`RoyalBlue`).
-    pub const ROYAL_BLUE: [u8; 4] = [65, 105, 225, 255];
-    /// Block (`LightSlateGray`).
-    pub const LIGHT_SLATE_GRAY: [u8; 4] = [119, 136, 153, 255];
-    /// Goal (`LightGreen`).
-    pub const LIGHT_GREEN: [u8; 4] = [144, 238, 144, 255];
-}
+use crate::physics::{PhysicsWorld, WorldParts};
+use pushbench_planar::pusher::{PusherModel, PusherState};
 
 /// A Chipmunk world holding the arena, the pusher and one block.
 pub struct World {
-    space: Space,
-    agent: BodyId,
-    block: BodyId,
-    block_shapes: Vec<ShapeId>,
+    physics: PhysicsWorld,
     /// Piece vertices in body coordinates, in Chipmunk's hull order (what gym_pusht's
     /// `shape.get_vertices()` returns): used for coverage, keypoints and the goal drawing.
     piece_vertices: Vec<Vec<Point>>,
@@ -37,57 +23,25 @@ impl World {
     /// Builds the world as `PushTEnv._setup` does: walls on a fresh static body, the pusher at
     /// (256, 400), the block at (256, 300) with angle 0, and the contact-point counter.
     pub fn new(block: &BlockGeometry) -> World {
-        let mut space = Space::new();
-        space.set_gravity([0.0, 0.0]);
-        space.set_damping(0.0);
-
-        // pymunk's `space.static_body` is created (and added) on first use, by the first wall.
-        let static_body = space.new_static_body();
-        space.add_body(static_body);
-        let walls: Vec<ShapeId> = WALLS
+        let parts = WorldParts::in_arena(
+            block.pieces.clone(),
+            block.mass,
+            block.moment,
+            block.center_of_gravity,
+            PusherModel::gym_pusht(),
+        );
+        let pusher = PusherState {
+            p: [256.0, 400.0],
+            v: [0.0, 0.0],
+        };
+        let physics = PhysicsWorld::build(&parts, [256.0, 300.0, 0.0], pusher);
+        let piece_vertices = physics
+            .block_shapes
             .iter()
-            .map(|&(a, b)| space.new_segment(static_body, a, b, WALL_RADIUS_PX))
-            .collect();
-        for &w in &walls {
-            space.set_shape_color(w, colors::LIGHT_GRAY);
-            space.add_shape(w);
-        }
-
-        let agent = space.new_kinematic_body();
-        space.set_position(agent, [256.0, 400.0]);
-        let agent_shape = space.new_circle(agent, PUSHER_RADIUS_PX, [0.0, 0.0]);
-        space.set_shape_color(agent_shape, colors::ROYAL_BLUE);
-        space.add_body(agent);
-        space.add_shape(agent_shape);
-
-        let body = space.new_dynamic_body(block.mass, block.moment);
-        let block_shapes: Vec<ShapeId> = block
-            .pieces
-            .iter()
-            .map(|p| space.new_poly(body, p, 0.0))
-            .collect();
-        for &s in &block_shapes {
-            space.set_shape_color(s, colors::LIGHT_SLATE_GRAY);
-            space.set_shape_filter(s, u32::MAX, u32::MAX);
-        }
-        space.set_center_of_gravity(body, block.center_of_gravity);
-        space.set_angle(body, 0.0);
-        space.set_position(body, [256.0, 300.0]);
-        space.add_body(body);
-        for &s in &block_shapes {
-            space.add_shape(s);
-        }
-        space.count_contacts(0, 0);
-
-        let piece_vertices = block_shapes
-            .iter()
-            .map(|&s| space.poly_vertices(s))
+            .map(|&s| physics.space.poly_vertices(s))
             .collect();
         World {
-            space,
-            agent,
-            block: body,
-            block_shapes,
+            physics,
             piece_vertices,
         }
     }
@@ -95,57 +49,43 @@ impl World {
     /// `PushTEnv._set_state`: pusher position, then block position, then block angle (legacy
     /// order: the angle turns about the centre of gravity), then one physics substep.
     pub fn set_state(&mut self, state: [f64; 5]) {
-        self.space.set_position(self.agent, [state[0], state[1]]);
-        self.space.set_position(self.block, [state[2], state[3]]);
-        self.space.set_angle(self.block, state[4]);
-        self.space.step(DT_S);
+        let w = &mut self.physics;
+        w.space.set_position(w.agent, [state[0], state[1]]);
+        w.space.set_position(w.block, [state[2], state[3]]);
+        w.space.set_angle(w.block, state[4]);
+        w.space.step(w.pusher_model().dt_s());
     }
 
-    /// One control step: for each of the 10 substeps, the PD update of the pusher's velocity
-    /// toward `target` (px), then `cpSpaceStep(0.01)`. Resets the contact-point counter first.
+    /// One control step toward `target` (px): [`PhysicsWorld::step`] (the 10 PD substeps).
     ///
     /// The caller validates `target` (finite, bounded): Chipmunk's debug build aborts on NaN.
-    pub fn step(&mut self, target: [f64; 2]) {
-        self.space.reset_contact_points();
-        for _ in 0..SUBSTEPS {
-            let p = self.space.position(self.agent);
-            let vel = self.space.velocity(self.agent);
-            // Same operation order as gym_pusht: acc = kp·(a − p) + kv·(0 − v); v += acc·dt.
-            let acc = [
-                PD_GAINS[0] * (target[0] - p[0]) + PD_GAINS[1] * (0.0 - vel[0]),
-                PD_GAINS[0] * (target[1] - p[1]) + PD_GAINS[1] * (0.0 - vel[1]),
-            ];
-            let vel = [vel[0] + acc[0] * DT_S, vel[1] + acc[1] * DT_S];
-            self.space.set_velocity(self.agent, vel);
-            self.space.step(DT_S);
-        }
+    pub fn step(&mut self, target: Point) {
+        self.physics.step(target);
     }
 
     /// Pusher position, px.
     pub fn agent_position(&self) -> Point {
-        self.space.position(self.agent)
+        self.physics.pusher().p
     }
 
     /// Pusher velocity, px/s.
     pub fn agent_velocity(&self) -> Point {
-        self.space.velocity(self.agent)
+        self.physics.pusher().v
     }
 
     /// Block pose `(x, y, θ)`: body origin (px) and unwrapped angle (rad).
     pub fn block_pose(&self) -> [f64; 3] {
-        let p = self.space.position(self.block);
-        [p[0], p[1], self.space.angle(self.block)]
+        self.physics.block_pose()
     }
 
     /// Block velocity of its centre of gravity (px/s) and angular velocity (rad/s).
     pub fn block_velocity(&self) -> [f64; 3] {
-        let v = self.space.velocity(self.block);
-        [v[0], v[1], self.space.angular_velocity(self.block)]
+        self.physics.block_velocity()
     }
 
     /// Contact points counted by the post-solve handler during the last step (or set_state).
     pub fn contact_points(&self) -> u64 {
-        self.space.contact_points()
+        self.physics.contact_points()
     }
 
     /// Piece vertices, body frame, in Chipmunk's order (gym_pusht's `shape.get_vertices()`).
@@ -160,9 +100,18 @@ impl World {
             .map(|piece| {
                 piece
                     .iter()
-                    .map(|&v| self.space.local_to_world(self.block, v))
+                    .map(|&v| self.block_local_to_world(v))
                     .collect()
             })
+            .collect()
+    }
+
+    /// The block's pieces placed at `goal` `[x px, y px, θ rad]` as gym_pusht places its goal
+    /// (`get_goal_pose_body`: a free body, position then angle, `local_to_world`), px.
+    pub fn goal_pieces(&self, goal: [f64; 3]) -> Vec<Vec<Point>> {
+        self.piece_vertices
+            .iter()
+            .map(|p| pose_local_to_world([goal[0], goal[1]], goal[2], p))
             .collect()
     }
 
@@ -180,23 +129,13 @@ impl World {
 
     /// A body-frame point of the block in world coordinates, px.
     pub fn block_local_to_world(&self, p: Point) -> Point {
-        self.space.local_to_world(self.block, p)
-    }
-
-    /// The block's centre of gravity in world coordinates, px.
-    pub fn block_center_of_gravity_world(&self, cog: Point) -> Point {
-        self.space.local_to_world(self.block, cog)
-    }
-
-    /// Number of Chipmunk shapes of the block.
-    pub fn block_shape_count(&self) -> usize {
-        self.block_shapes.len()
+        self.physics.space.local_to_world(self.physics.block, p)
     }
 
     /// The calls Chipmunk's debug draw makes for the current state, in order.
-    pub fn debug_draw(&mut self) -> Vec<DebugDrawCall> {
+    pub(crate) fn debug_draw(&mut self) -> Vec<DebugDrawCall> {
         let mut calls = Vec::new();
-        self.space.debug_draw(&mut |c| calls.push(c));
+        self.physics.space.debug_draw(&mut |c| calls.push(c));
         calls
     }
 }

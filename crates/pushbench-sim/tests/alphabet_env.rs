@@ -143,7 +143,7 @@ fn spec_redaction_by_visibility() {
 fn random_goals_are_deterministic_inside_the_arena_and_varied() {
     let mut seen = Vec::new();
     for &ch in &LETTERS {
-        let block = Task::Alphabet(ch).block().unwrap();
+        let block = pushbench_sim::block::for_task(Task::Alphabet(ch)).unwrap();
         for seed in 0..10u64 {
             let g = random_goal(block, u128::from(seed));
             assert_eq!(g, random_goal(block, u128::from(seed)));

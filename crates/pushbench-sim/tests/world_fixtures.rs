@@ -1,7 +1,6 @@
 //! The Chipmunk world against trajectories recorded from gym_pusht 0.1.8: bit for bit.
 
 use pushbench_sim::block::tee;
-use pushbench_sim::chipmunk::pose_local_to_world;
 use pushbench_sim::coverage::coverage;
 use pushbench_sim::world::World;
 use serde_json::Value;
@@ -20,11 +19,7 @@ fn fs(v: &Value) -> Vec<f64> {
 }
 
 fn goal_pieces(world: &World) -> Vec<Vec<[f64; 2]>> {
-    world
-        .piece_vertices()
-        .iter()
-        .map(|p| pose_local_to_world([256.0, 256.0], std::f64::consts::FRAC_PI_4, p))
-        .collect()
+    world.goal_pieces([256.0, 256.0, std::f64::consts::FRAC_PI_4])
 }
 
 /// Compares the world with one recorded snapshot; positions, velocities and angle exactly.

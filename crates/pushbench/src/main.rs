@@ -14,6 +14,7 @@ mod eval;
 mod figures;
 mod frames;
 mod perception_cmd;
+mod perception_report;
 mod policy;
 mod render_cmd;
 mod report;

@@ -4,10 +4,10 @@
 
 use anyhow::Context;
 use clap::Args;
-use pushbench_control::perception::{AccuracyConfig, accuracy_report};
 use pushbench_sim::env::Task;
 use pushbench_sim::spec::Visibility;
 
+use crate::perception_report::{AccuracyConfig, accuracy_report};
 use crate::task_args::parse_letter;
 
 /// Arguments of `pushbench perception`.
@@ -31,6 +31,10 @@ pub struct PerceptionArgs {
     /// Randomized goals.
     #[arg(long)]
     pub random_goal: bool,
+    /// Also compare angles modulo a rotation each shape is within this many px of (0: only
+    /// true symmetries).
+    #[arg(long, default_value_t = 0.0)]
+    pub near_symmetry_px: f64,
 }
 
 /// Runs the report and prints it as Markdown.
@@ -57,6 +61,11 @@ pub fn run(args: &PerceptionArgs) -> anyhow::Result<()> {
     }
     cfg.visibility = Visibility::parse(&args.visibility)?;
     cfg.random_goal = args.random_goal;
+    anyhow::ensure!(
+        args.near_symmetry_px.is_finite() && args.near_symmetry_px >= 0.0,
+        "--near-symmetry-px must be a non-negative number"
+    );
+    cfg.near_symmetry_px = args.near_symmetry_px;
     let report = accuracy_report(&cfg)?;
     print!("{}", report.markdown());
     Ok(())

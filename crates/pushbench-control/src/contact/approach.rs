@@ -8,9 +8,9 @@
 
 use pushbench_sim::geometry::Point;
 
-use super::geom::{add, dot, norm, scale, sub, to_world, unit};
-use super::pusher::{PusherModel, PusherState};
+use super::geom::{add, clamp_to_box, dot, norm, scale, sub, to_world, unit};
 use super::shape::BlockShape;
+use pushbench_planar::pusher::{PusherModel, PusherState};
 
 /// Length of the end of a leg, at the block, that needs only the near clearance, px.
 pub const NEAR_LEG_PX: f64 = 25.0;
@@ -297,7 +297,7 @@ pub fn follow(
     }
     let (p1, dir1) = point_along(path, s1);
     let v1 = slow * speed_at(total - s1);
-    model.action_for(s, p1, scale(dir1, v1), 0.002, bounds)
+    clamp_to_box(model.action_for(s, p1, scale(dir1, v1), 0.002), bounds)
 }
 
 #[cfg(test)]

@@ -5,7 +5,8 @@
 //! (Chipmunk's convention). A pose `[x, y, θ]` maps a body-frame point `v` to `p + R(θ)·v`.
 
 pub use pushbench_sim::geometry::{
-    Point, add, cross, dot, norm, perp, rotate, scale, sub, to_body, to_world, unit, wrap_angle,
+    Point, add, clamp_to_box, cross, dot, norm, perp, rotate, scale, sub, to_body, to_world, unit,
+    wrap_angle,
 };
 
 /// Angle of a vector, rad.

@@ -10,14 +10,12 @@
 //! Module map:
 //! - [`geom`]: vector and pose helpers.
 //! - [`shape`]: the block polygon, faces, hull, distances (from the spec).
-//! - [`pusher`]: the exact PD model of the kinematic pusher.
 //! - [`model`]: the quasi-static frictionless push model (and a Chipmunk-order replay).
 //! - [`contacts`]: the contact library (face pushes through the CoG and offset pushes).
 //! - [`dubins`]: shortest forward paths of a pushed face with asymmetric turning radii.
 //! - [`approach`]: collision-free disc paths around the block and their tracking.
 //! - [`planner`]: choosing the face and path that reach the goal soonest.
 //! - [`phases`]: the plan → approach → push → replan state machine.
-//! - [`twin`]: a private Chipmunk world built from the spec (digital twin).
 
 pub mod approach;
 pub mod contacts;
@@ -27,11 +25,11 @@ pub mod identify;
 pub mod model;
 pub mod phases;
 pub mod planner;
-pub mod pusher;
 pub mod shape;
 pub mod track;
-pub mod twin;
 
+use pushbench_planar::constants::WALL_INSET_PX;
+use pushbench_planar::pusher::PusherState;
 use pushbench_sim::geometry::Point;
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
@@ -42,15 +40,7 @@ use identify::{Identifier, IdentifyConfig, Sample};
 use model::{BlockParams, ModelState, QuasiStaticModel};
 use phases::{Context, Phase, PhaseConfig, Stats};
 use planner::{Arena, PlannerConfig};
-use pusher::PusherModel;
 use shape::BlockShape;
-
-/// Inset of the walls' inner faces from the arena's low edges, px (gym_pusht: segments at
-/// 5 px with radius 2). The spec gives the arena box, not the walls.
-pub const WALL_INSET_LOW_PX: f64 = 7.0;
-/// Inset of the walls' inner faces from the arena's high edges, px (segments at 506 px of 512,
-/// radius 2).
-pub const WALL_INSET_HIGH_PX: f64 = 8.0;
 
 /// Tunables of the contact controller.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -179,12 +169,7 @@ impl Episode {
                 )
             }
         };
-        let pusher = match (spec.pd_gains, spec.dt, spec.substeps) {
-            (Some([kp, kv]), Some(dt), Some(n)) if kp > 0.0 && kv >= 0.0 && dt > 0.0 && n > 0 => {
-                PusherModel::new(kp, kv, dt, n, radius)
-            }
-            _ => PusherModel::new(100.0, 20.0, 0.01, 10, radius),
-        };
+        let pusher = crate::pusher::from_spec(spec, radius);
         let lib = ContactLibrary::new(&shape, &params, radius);
         if lib.faces.is_empty() {
             return Err(ControlError::Invalid(
@@ -199,10 +184,10 @@ impl Episode {
         let a = spec.arena;
         let arena = Arena {
             inner: [
-                a[0] + WALL_INSET_LOW_PX,
-                a[1] + WALL_INSET_LOW_PX,
-                a[2] - WALL_INSET_HIGH_PX,
-                a[3] - WALL_INSET_HIGH_PX,
+                a[0] + WALL_INSET_PX[0],
+                a[1] + WALL_INSET_PX[0],
+                a[2] - WALL_INSET_PX[1],
+                a[3] - WALL_INSET_PX[1],
             ],
             radius_px: radius,
         };
@@ -238,11 +223,11 @@ impl Episode {
                 .pusher
                 .infer_velocity(prev.pusher.p, s.pusher.p, *action)
             {
-                let start = pusher::PusherState {
+                let start = PusherState {
                     p: prev.pusher.p,
                     v: v0,
                 };
-                s.pusher.v = self.model.pusher.velocity_after(start, *action);
+                s.pusher.v = self.model.pusher.predict(start, *action).v;
             }
             let err = geom::norm(geom::sub(
                 [predicted.pose[0], predicted.pose[1]],
@@ -330,10 +315,7 @@ impl Controller for ContactController {
             debug: ep.debug,
         };
         let a = phases::act(&ctx, &mut ep.phase, &s);
-        let a = [
-            a[0].clamp(ep.action_bounds[0], ep.action_bounds[2]),
-            a[1].clamp(ep.action_bounds[1], ep.action_bounds[3]),
-        ];
+        let a = geom::clamp_to_box(a, ep.action_bounds);
         let a = if a.iter().all(|v| v.is_finite()) {
             a
         } else {

@@ -15,8 +15,8 @@ use pushbench_sim::geometry::Point;
 use super::geom::{
     add, closest_on_segment, cross, dot, norm, perp, rotate, scale, sub, to_body, to_world,
 };
-use super::pusher::{PusherModel, PusherState};
 use super::shape::BlockShape;
+use pushbench_planar::pusher::{PusherModel, PusherState};
 
 /// Chipmunk's collision slop (penetration left alone), px.
 pub const COLLISION_SLOP_PX: f64 = 0.1;
@@ -182,7 +182,7 @@ impl QuasiStaticModel {
     /// Surface gap between the pusher and the block for a model state, px.
     pub fn gap(&self, s: &ModelState) -> f64 {
         let c = to_body(s.pose, s.pusher.p);
-        self.shape.disc_gap(c, self.pusher.radius_px)
+        self.shape.disc_gap(c, self.pusher.radius_px())
     }
 
     /// One control step toward `action` (px), substep by substep.
@@ -197,10 +197,10 @@ impl QuasiStaticModel {
         s: &ModelState,
         action: Point,
     ) -> (ModelState, StepReport) {
-        let dt = self.pusher.dt_s;
+        let dt = self.pusher.dt_s();
         let k = params.inertia_ratio_px2;
         let bias_coef = 1.0 - COLLISION_BIAS.powf(dt);
-        let radius = self.pusher.radius_px;
+        let radius = self.pusher.radius_px();
         let cog = params.cog;
         let mut pusher = s.pusher;
         let mut g = to_world(s.pose, cog);
@@ -208,9 +208,9 @@ impl QuasiStaticModel {
         let (mut v, mut w, mut bv, mut bw) = (s.block_v, s.block_w, s.bias_v, s.bias_w);
         let mut report = StepReport::default();
         let mut contacts: Vec<Contact> = Vec::with_capacity(self.shape.pieces.len());
-        for _ in 0..self.pusher.substeps {
+        for _ in 0..self.pusher.substeps() {
             // The world sets the pusher velocity, then cpSpaceStep integrates positions.
-            self.pusher.substep(&mut pusher, action);
+            pusher = self.pusher.substep(pusher, action);
             g = add(g, scale(add(v, bv), dt));
             theta += (w + bw) * dt;
             bv = [0.0, 0.0];

@@ -15,7 +15,7 @@ use pushbench_sim::geometry::Point;
 use super::approach::{self, MotionLimits};
 use super::contacts::{ContactLibrary, FaceContact};
 use super::dubins::{self, CarPose};
-use super::geom::{add, norm, scale, sub, to_body, to_world, unit, wrap_angle};
+use super::geom::{add, clamp_to_box, norm, scale, sub, to_body, to_world, unit, wrap_angle};
 use super::model::{ModelState, QuasiStaticModel};
 use super::planner::{self, Arena, PlannerConfig};
 use super::shape::BlockShape;
@@ -413,12 +413,13 @@ fn hover_step(ctx: &Context, s: &ModelState, steps: u32) -> Step {
     } else {
         add(p, scale(unit(sub(centre, p)), 20.0))
     };
-    let target = [target[0].clamp(b[0], b[2]), target[1].clamp(b[1], b[3])];
-    Step::Act(
+    let target = clamp_to_box(target, b);
+    Step::Act(clamp_to_box(
         ctx.model
             .pusher
-            .action_for(s.pusher, target, [0.0, 0.0], 0.002, ctx.action_bounds),
-    )
+            .action_for(s.pusher, target, [0.0, 0.0], 0.002),
+        ctx.action_bounds,
+    ))
     .then_phase(Phase::Hover { steps: steps + 1 })
 }
 
@@ -669,11 +670,13 @@ fn push_step(
     for i in 0..h {
         let disc = to_world(refs[i], face.disc_center(t_refs[i], r, -ctx.cfg.press_px));
         let a = if i == 0 {
-            ctx.model.pusher.action_for(
-                s.pusher,
-                disc,
-                scale(sub(disc, prev), 1.0 / dt),
-                0.002,
+            clamp_to_box(
+                ctx.model.pusher.action_for(
+                    s.pusher,
+                    disc,
+                    scale(sub(disc, prev), 1.0 / dt),
+                    0.002,
+                ),
                 ctx.action_bounds,
             )
         } else {
@@ -736,10 +739,7 @@ fn final_step(ctx: &Context, s: &ModelState, a0: Point) -> Point {
                     continue;
                 }
                 let a = [c[0] + span * i as f64 / 2.0, c[1] + span * j as f64 / 2.0];
-                let a = [
-                    a[0].clamp(ctx.action_bounds[0], ctx.action_bounds[2]),
-                    a[1].clamp(ctx.action_bounds[1], ctx.action_bounds[3]),
-                ];
+                let a = clamp_to_box(a, ctx.action_bounds);
                 let sc = score(a);
                 if sc > best.0 {
                     best = (sc, a);

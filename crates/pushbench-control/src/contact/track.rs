@@ -9,7 +9,7 @@
 use pushbench_sim::geometry::Point;
 
 use super::contacts::FaceContact;
-use super::geom::{sub, to_body, to_world, wrap_angle};
+use super::geom::{clamp_to_box, sub, to_body, to_world, wrap_angle};
 use super::model::{ModelState, QuasiStaticModel};
 
 /// Longest horizon, steps.
@@ -86,7 +86,7 @@ impl Problem<'_> {
             let gap = self
                 .model
                 .shape
-                .disc_gap(to_body(n.pose, n.pusher.p), self.model.pusher.radius_px);
+                .disc_gap(to_body(n.pose, n.pusher.p), self.model.pusher.radius_px());
             out.push(self.w.gap * gap.max(0.0));
             out.push(self.w.press * (-gap - self.w.max_press_px).max(0.0));
             if let Some((f, ts)) = self.face {
@@ -107,10 +107,7 @@ impl Problem<'_> {
     }
 
     fn clamp(&self, a: Point) -> Point {
-        [
-            a[0].clamp(self.bounds[0], self.bounds[2]),
-            a[1].clamp(self.bounds[1], self.bounds[3]),
-        ]
+        clamp_to_box(a, self.bounds)
     }
 
     /// Improves `actions` (one per reference) in place; returns the final cost.

@@ -10,6 +10,8 @@
 
 use super::contacts::ContactSet;
 use super::geom::{Point, Polygon, add, dist, scale, to_world};
+use pushbench_planar::constants::WALL_INNER;
+use pushbench_planar::pusher::{PusherModel, PusherState};
 
 /// Clearance kept between the disc and the letter while approaching, px.
 pub const CLEARANCE_PX: f64 = 5.0;
@@ -60,7 +62,7 @@ pub fn safe_speed(
     radius_px: f64,
     p: Point,
     v: Point,
-    model: &super::pusher::PusherModel,
+    model: &PusherModel,
     prm: &super::executor::ExecParams,
     speeds: &[f64],
 ) -> Option<f64> {
@@ -72,7 +74,7 @@ pub fn safe_speed(
         .unwrap_or(0.0);
     'speeds: for &speed in speeds {
         let mut f = PathFollower::new(points.to_vec(), speed);
-        let (mut pp, mut vv) = (p, v);
+        let mut s = PusherState { p, v };
         let guard = f.length_px() - last_leg - 0.5;
         let start_clear = polygon.signed_distance(super::geom::to_body(pose, p));
         for _ in 0..400 {
@@ -80,18 +82,16 @@ pub fn safe_speed(
                 return Some(speed);
             }
             let checking = f.s_px < guard;
-            let a = f.action(pp, vv, model, prm);
+            let a = f.action(s.p, s.v, model, prm);
             if checking {
-                for q in model.substep_positions(pp, vv, a) {
-                    let d = polygon.signed_distance(super::geom::to_body(pose, q));
+                for q in model.substep_states(s, a) {
+                    let d = polygon.signed_distance(super::geom::to_body(pose, q.p));
                     if d < (radius_px + 0.3).min(start_clear - 1.0) {
                         continue 'speeds;
                     }
                 }
             }
-            let (np, nv) = model.step(pp, vv, a);
-            pp = np;
-            vv = nv;
+            s = model.step(s, a);
         }
         return Some(speed);
     }
@@ -100,8 +100,8 @@ pub fn safe_speed(
 
 /// Is `p` (world frame) a legal pusher position, with `margin_px` to spare from the walls?
 pub fn in_arena(p: Point, radius_px: f64, margin_px: f64) -> bool {
-    let lo = super::ARENA_INNER_PX[0] + radius_px + margin_px;
-    let hi = super::ARENA_INNER_PX[1] - radius_px - margin_px;
+    let lo = WALL_INNER[0] + radius_px + margin_px;
+    let hi = WALL_INNER[1] - radius_px - margin_px;
     (lo..=hi).contains(&p[0]) && (lo..=hi).contains(&p[1])
 }
 

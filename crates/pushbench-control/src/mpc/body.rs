@@ -195,7 +195,7 @@ mod tests {
     use pushbench_sim::env::Task;
 
     fn block(task: Task) -> Block {
-        let g = task.block().unwrap();
+        let g = pushbench_sim::block::for_task(task).unwrap();
         Block::new(&g.exterior, &g.holes, &g.pieces)
     }
 

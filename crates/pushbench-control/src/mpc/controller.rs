@@ -1,6 +1,8 @@
 //! The MPC controller: episode setup from the spec, the plan–approach–push cycle, replanning
 //! after every push from the observed state.
 
+use pushbench_planar::pusher::PusherModel;
+use pushbench_sim::physics::WorldParts;
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
 use super::approach::ApproachGraph;
@@ -8,15 +10,14 @@ use super::body::{Block, equivalent_pose};
 use super::candidates::{self, Candidate};
 use super::contacts::ContactSet;
 use super::executor::{ExecParams, PathFollower, PushCtx, PushState, push_action};
-use super::geom::{Point, dist, rotate, sub, to_body};
+use super::geom::{Point, clamp_to_box, dist, rotate, sub, to_body};
 use super::identify::{InertiaId, PusherId};
 use super::model::Inertia;
 use super::planner::{Plan, PlanParams, Scene, convex_hull};
-use super::pusher::{PusherModel, PusherTracker};
+use super::pusher::PusherTracker;
 use super::recovery::ProgressMonitor;
-use super::rollout::{GoalCheck, clamp_action};
+use super::rollout::GoalCheck;
 use super::sampler::SamplerCtx;
-use super::twin::TwinSpec;
 use crate::controller::{Action, ControlError, Controller, Observation};
 
 /// Twin control steps one `act` may simulate in all (plan verification plus escapes): a
@@ -78,7 +79,7 @@ impl MpcController {
 
     /// The pusher model the controller uses now (None before reset).
     pub fn pusher_model(&self) -> Option<PusherModel> {
-        self.ep.as_ref().map(|e| e.model)
+        self.ep.as_ref().map(|e| e.twin.pusher)
     }
 
     /// What the controller is doing now (`plan`, `approach`, `push`), for traces.
@@ -124,8 +125,8 @@ struct Episode {
     cands: Vec<Candidate>,
     hull: Vec<Point>,
     inertia: Inertia,
-    model: PusherModel,
-    twin: TwinSpec,
+    /// The twin's make-up; its pusher drive is the controller's model of the real one.
+    twin: WorldParts,
     goal: [f64; 3],
     goal_pieces: Vec<Vec<Point>>,
     threshold: f64,
@@ -248,10 +249,6 @@ impl Episode {
             cog,
             rho2_px2: moment / mass,
         };
-        let (kp, kv) = spec.pd_gains.map(|g| (g[0], g[1])).unwrap_or((100.0, 20.0));
-        let dt = spec.dt.unwrap_or(0.01);
-        let substeps = spec.substeps.unwrap_or(10);
-        let model = PusherModel::new(kp, kv, dt, substeps);
         let contacts = ContactSet::new(&block.polygon, radius_px);
         let graph = ApproachGraph::new(&block.polygon, &contacts, radius_px);
         let cands = candidates::select(&contacts, &inertia, radius_px);
@@ -260,13 +257,13 @@ impl Episode {
         let threshold = spec.success_coverage;
         let strict = spec.task == "push-t";
         let tolerance_px = calibrate_tolerance(&block, spec.goal, &goal_pieces, threshold);
-        let twin = TwinSpec {
-            pieces: shape.pieces.clone(),
+        let twin = WorldParts::in_arena(
+            shape.pieces.clone(),
             mass,
             moment,
             cog,
-            pusher_radius_px: radius_px,
-        };
+            crate::pusher::from_spec(spec, radius_px),
+        );
         Ok(Episode {
             block,
             contacts,
@@ -274,7 +271,6 @@ impl Episode {
             cands,
             hull,
             inertia,
-            model,
             twin,
             goal: spec.goal,
             goal_pieces,
@@ -304,7 +300,7 @@ impl Episode {
         let pose = [state[2], state[3], state[4]];
         self.pusher_id.observe(pusher);
         match self.tracker.as_mut() {
-            Some(t) => t.observe(pusher, &self.model),
+            Some(t) => t.observe(pusher, &self.twin.pusher),
             None => self.tracker = Some(PusherTracker::new(pusher)),
         }
         self.identify(state);
@@ -360,7 +356,7 @@ impl Episode {
                         self.phase = Phase::Plan;
                         continue;
                     }
-                    action = Some(follower.action(p, v, &self.model, &cfg.exec));
+                    action = Some(follower.action(p, v, &self.twin.pusher, &cfg.exec));
                     self.phase = Phase::Approach {
                         follower,
                         push,
@@ -378,7 +374,7 @@ impl Episode {
                     }
                     let mut prm = cfg.exec;
                     prm.free_accel_px = 3.0;
-                    action = Some(follower.action(p, v, &self.model, &prm));
+                    action = Some(follower.action(p, v, &self.twin.pusher, &prm));
                     self.phase = Phase::Sweep {
                         follower,
                         steps_left: steps_left - 1,
@@ -390,7 +386,7 @@ impl Episode {
                     let ctx = PushCtx {
                         contacts: &self.contacts,
                         inertia: self.inertia,
-                        model: &self.model,
+                        model: &self.twin.pusher,
                         prm: &cfg.exec,
                         distance2: &d2,
                     };
@@ -410,9 +406,9 @@ impl Episode {
                 }
             }
         }
-        let a = clamp_action(action.unwrap_or(p), self.arena);
+        let a = clamp_to_box(action.unwrap_or(p), self.arena);
         if let Some(t) = self.tracker.as_mut() {
-            t.act(a, &self.model);
+            t.act(a, &self.twin.pusher);
         }
         self.pusher_id.act(a);
         self.last_state = Some(state);
@@ -427,10 +423,10 @@ impl Episode {
     fn identify(&mut self, state: [f64; 5]) {
         let in_sync = self.tracker.as_ref().is_none_or(|t| t.in_sync);
         if !in_sync && !self.gains_given && self.pusher_id.len() >= 2 {
-            let fit = self.pusher_id.fit(&self.model);
-            if self.pusher_id.replay_error(&fit) < self.pusher_id.replay_error(&self.model) {
-                self.model = fit;
-                let v = self.pusher_id.velocity(&self.model);
+            let fit = self.pusher_id.fit(&self.twin.pusher);
+            if self.pusher_id.replay_error(&fit) < self.pusher_id.replay_error(&self.twin.pusher) {
+                self.twin.pusher = fit;
+                let v = self.pusher_id.velocity(&self.twin.pusher);
                 if let Some(t) = self.tracker.as_mut() {
                     t.velocity = v;
                 }
@@ -475,7 +471,7 @@ impl Episode {
         if est != self.inertia {
             self.inertia = est;
             candidates::reweigh(&mut self.cands, &self.contacts, &self.inertia);
-            self.twin.cog = est.cog;
+            self.twin.center_of_gravity = est.cog;
             self.twin.moment = est.rho2_px2 * self.twin.mass;
         }
     }
@@ -506,14 +502,13 @@ impl Episode {
             self.radius_px,
             p,
             v,
-            &self.model,
+            &self.twin.pusher,
             &cfg.exec,
             &[f, 0.6 * f, 0.35 * f, 0.2 * f],
         )?;
         let push = PushState::new(contact, target, planned_px);
         let out = super::rollout::run(
             &self.twin,
-            &self.model,
             ctx,
             self.arena,
             pose,
@@ -542,7 +537,6 @@ impl Episode {
         let ctx = SamplerCtx {
             block: &self.block,
             twin: &self.twin,
-            model: &self.model,
             exec: &cfg.exec,
             check,
             arena: self.arena,
@@ -599,7 +593,7 @@ impl Episode {
         let ctx = PushCtx {
             contacts: &self.contacts,
             inertia: self.inertia,
-            model: &self.model,
+            model: &self.twin.pusher,
             prm: &cfg.exec,
             distance2: &d2,
         };

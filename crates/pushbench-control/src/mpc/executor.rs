@@ -12,7 +12,7 @@
 use super::contacts::ContactSet;
 use super::geom::{Point, add, dist, norm, scale, sub, to_world, unit};
 use super::model::{Inertia, Twist, advance, point_rate, point_speed, twist};
-use super::pusher::PusherModel;
+use pushbench_planar::pusher::{PusherModel, PusherState};
 
 /// Speed limits and gains of the executors.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -124,13 +124,13 @@ impl PathFollower {
             .min(left);
         self.s_px += self.v_px;
         let (p_des, dir) = self.at(self.s_px);
-        let step_s = model.dt_s * f64::from(model.substeps);
+        let step_s = model.step_s();
         let v_des = if self.finished() {
             [0.0, 0.0]
         } else {
             scale(dir, self.v_px / step_s)
         };
-        model.action_for(p, v, p_des, v_des, 0.002)
+        model.action_for(PusherState { p, v }, p_des, v_des, 0.002)
     }
 }
 
@@ -247,7 +247,9 @@ pub fn push_action(
         // Back off along the normal at zero speed: ends the contact cleanly.
         st.done = true;
         let out = to_world(pose, add(c.center, scale(c.normal, 6.0)));
-        return ctx.model.action_for(p, v, out, [0.0, 0.0], 0.0);
+        return ctx
+            .model
+            .action_for(PusherState { p, v }, out, [0.0, 0.0], 0.0);
     }
     st.steps += 1;
     // Steering: the neighbouring contact (reachable by sliding) with the best single arc.
@@ -285,12 +287,14 @@ pub fn push_action(
         st.stopping = true;
         st.done = false;
         let here = hold(&c, pose);
-        return ctx.model.action_for(p, v, here, [0.0, 0.0], 0.0);
+        return ctx
+            .model
+            .action_for(PusherState { p, v }, here, [0.0, 0.0], 0.0);
     }
     let next = advance(pose, ctx.inertia.cog, &tw, dl);
     let p_des = hold(&c, next);
     let last_step = ell - dl < 0.5;
-    let step_s = ctx.model.dt_s * f64::from(ctx.model.substeps);
+    let step_s = ctx.model.step_s();
     let v_des = if last_step {
         [0.0, 0.0]
     } else {
@@ -300,5 +304,6 @@ pub fn push_action(
     if last_step {
         st.stopping = true;
     }
-    ctx.model.action_for(p, v, p_des, v_des, 0.002)
+    ctx.model
+        .action_for(PusherState { p, v }, p_des, v_des, 0.002)
 }

@@ -4,8 +4,8 @@
 //! letter many thousand times per plan, so these are small allocation-free functions.
 
 pub use pushbench_sim::geometry::{
-    Point, add, cross, dist, dot, norm, perp, rotate, scale, sub, to_body, to_world, unit,
-    wrap_angle,
+    Point, add, clamp_to_box, cross, dist, dot, norm, perp, rotate, scale, sub, to_body, to_world,
+    unit, wrap_angle,
 };
 
 /// Closest point on segment `a`–`b` to `p` and its parameter in [0, 1].

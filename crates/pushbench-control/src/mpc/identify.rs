@@ -19,7 +19,7 @@
 
 use super::geom::{Point, cross, dot, perp, rotate, sub};
 use super::model::Inertia;
-use super::pusher::PusherModel;
+use pushbench_planar::pusher::{PusherModel, PusherState};
 
 /// Replays actions through a candidate pusher model and fits its gains.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -51,15 +51,12 @@ impl PusherId {
         if n == 0 {
             return 0.0;
         }
-        let mut p = self.positions[0];
-        let mut v = [0.0, 0.0];
+        let mut s = at_rest(self.positions[0]);
         let mut e = 0.0;
         for k in 0..n {
-            let (np, nv) = model.step(p, v, self.actions[k]);
-            let d = sub(np, self.positions[k + 1]);
+            s = model.step(s, self.actions[k]);
+            let d = sub(s.p, self.positions[k + 1]);
             e += dot(d, d);
-            p = np;
-            v = nv;
         }
         e
     }
@@ -70,26 +67,23 @@ impl PusherId {
             .actions
             .len()
             .min(self.positions.len().saturating_sub(1));
-        let mut p = self.positions.first().copied().unwrap_or([0.0, 0.0]);
-        let mut v = [0.0, 0.0];
+        let mut s = at_rest(self.positions.first().copied().unwrap_or([0.0, 0.0]));
         for k in 0..n {
-            let (np, nv) = model.step(p, v, self.actions[k]);
+            s = model.step(s, self.actions[k]);
             // Re-anchor on the observation so position errors do not accumulate.
-            p = if k + 1 < self.positions.len() {
-                self.positions[k + 1]
-            } else {
-                np
-            };
-            v = nv;
+            if k + 1 < self.positions.len() {
+                s.p = self.positions[k + 1];
+            }
         }
-        v
+        s.v
     }
 
     /// Gauss–Newton fit of `(kp, kv)` starting from `prior` (dt and substeps kept).
     pub fn fit(&self, prior: &PusherModel) -> PusherModel {
-        let mut kp = prior.kp;
-        let mut kv = prior.kv;
-        let make = |kp: f64, kv: f64| PusherModel::new(kp, kv, prior.dt_s, prior.substeps);
+        let [mut kp, mut kv] = prior.gains();
+        let make = |kp: f64, kv: f64| {
+            PusherModel::new([kp, kv], prior.dt_s(), prior.substeps(), prior.radius_px())
+        };
         let mut err = self.replay_error(&make(kp, kv));
         for _ in 0..30 {
             if err < 1e-12 {
@@ -103,15 +97,12 @@ impl PusherId {
                     .len()
                     .min(self.positions.len().saturating_sub(1));
                 let mut out = Vec::with_capacity(2 * n);
-                let mut p = self.positions[0];
-                let mut v = [0.0, 0.0];
+                let mut s = at_rest(self.positions[0]);
                 for k in 0..n {
-                    let (np, nv) = m.step(p, v, self.actions[k]);
-                    let d = sub(np, self.positions[k + 1]);
+                    s = m.step(s, self.actions[k]);
+                    let d = sub(s.p, self.positions[k + 1]);
                     out.push(d[0]);
                     out.push(d[1]);
-                    p = np;
-                    v = nv;
                 }
                 out
             };
@@ -298,6 +289,11 @@ impl InertiaId {
     }
 }
 
+/// The pusher at rest at `p` (px): how an episode starts.
+fn at_rest(p: Point) -> PusherState {
+    PusherState { p, v: [0.0, 0.0] }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -307,24 +303,23 @@ mod tests {
     fn pusher_gains_recovered_from_a_wrong_prior() {
         let truth = PusherModel::gym_pusht();
         let mut id = PusherId::default();
-        let (mut p, mut v) = ([100.0, 100.0], [0.0, 0.0]);
-        id.observe(p);
+        let mut s = at_rest([100.0, 100.0]);
+        id.observe(s.p);
         for k in 0..15 {
             let a = [
                 100.0 + 20.0 * (k as f64 * 0.7).sin(),
                 100.0 + 15.0 * k as f64,
             ];
             id.act(a);
-            let (np, nv) = truth.step(p, v, a);
-            p = np;
-            v = nv;
-            id.observe(p);
+            s = truth.step(s, a);
+            id.observe(s.p);
         }
-        let fit = id.fit(&PusherModel::new(60.0, 12.0, 0.01, 10));
-        assert!((fit.kp - 100.0).abs() < 1e-3, "{fit:?}");
-        assert!((fit.kv - 20.0).abs() < 1e-3, "{fit:?}");
+        let fit = id.fit(&PusherModel::new([60.0, 12.0], 0.01, 10, 15.0));
+        let [kp, kv] = fit.gains();
+        assert!((kp - 100.0).abs() < 1e-3, "{fit:?}");
+        assert!((kv - 20.0).abs() < 1e-3, "{fit:?}");
         let vel = id.velocity(&fit);
-        assert!((vel[0] - v[0]).abs() < 1e-3 && (vel[1] - v[1]).abs() < 1e-3);
+        assert!((vel[0] - s.v[0]).abs() < 1e-3 && (vel[1] - s.v[1]).abs() < 1e-3);
     }
 
     #[test]

@@ -17,6 +17,7 @@ use super::contacts::ContactSet;
 use super::executor::ExecParams;
 use super::geom::{Point, to_world, wrap_angle};
 use super::model::{Inertia, advance};
+use pushbench_planar::constants::WALL_INNER;
 
 /// Tunables of the search and of its cost model.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -139,8 +140,8 @@ pub fn convex_hull(points: &[Point]) -> Vec<Point> {
 
 /// Whether the block at `pose` keeps `margin_px` from the walls (hull vertices checked).
 pub fn block_in_arena(hull: &[Point], pose: [f64; 3], margin_px: f64) -> bool {
-    let lo = super::ARENA_INNER_PX[0] + margin_px;
-    let hi = super::ARENA_INNER_PX[1] - margin_px;
+    let lo = WALL_INNER[0] + margin_px;
+    let hi = WALL_INNER[1] - margin_px;
     hull.iter().all(|&v| {
         let w = to_world(pose, v);
         (lo..=hi).contains(&w[0]) && (lo..=hi).contains(&w[1])
@@ -150,8 +151,8 @@ pub fn block_in_arena(hull: &[Point], pose: [f64; 3], margin_px: f64) -> bool {
 /// How far the block at `pose` reaches beyond the walls' inner faces less `margin_px`, px
 /// (negative: the clearance left).
 pub fn wall_violation(hull: &[Point], pose: [f64; 3], margin_px: f64) -> f64 {
-    let lo = super::ARENA_INNER_PX[0] + margin_px;
-    let hi = super::ARENA_INNER_PX[1] - margin_px;
+    let lo = WALL_INNER[0] + margin_px;
+    let hi = WALL_INNER[1] - margin_px;
     hull.iter()
         .map(|&v| {
             let w = to_world(pose, v);
@@ -322,10 +323,10 @@ impl Scene<'_> {
         let g0 = super::model::cog_world(start, cog);
         let th0 = start[2];
         let (s0, c0) = th0.sin_cos();
-        let lo = super::ARENA_INNER_PX[0] + prm.wall_margin_px;
-        let hi = super::ARENA_INNER_PX[1] - prm.wall_margin_px;
-        let plo = super::ARENA_INNER_PX[0] + self.radius_px + 0.5;
-        let phi = super::ARENA_INNER_PX[1] - self.radius_px - 0.5;
+        let lo = WALL_INNER[0] + prm.wall_margin_px;
+        let hi = WALL_INNER[1] - prm.wall_margin_px;
+        let plo = WALL_INNER[0] + self.radius_px + 0.5;
+        let phi = WALL_INNER[1] - self.radius_px - 0.5;
         let cen = self.block.centroid;
         let allowed = wall_violation(hull, start, prm.wall_margin_px).max(0.0) + 1e-9;
         for (ci, c) in self.cands.iter().enumerate() {

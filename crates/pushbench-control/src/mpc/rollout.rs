@@ -7,9 +7,9 @@
 
 use super::body::Block;
 use super::executor::{PathFollower, PushCtx, PushState, push_action};
-use super::geom::{Point, dist};
-use super::pusher::PusherModel;
-use super::twin::{Twin, TwinSpec};
+use super::geom::{Point, clamp_to_box, dist};
+use pushbench_planar::pusher::PusherState;
+use pushbench_sim::physics::{PhysicsWorld, WorldParts};
 
 /// How a rollout should check for success.
 pub struct GoalCheck<'a> {
@@ -67,19 +67,11 @@ pub struct Outcome {
     pub contact: usize,
 }
 
-/// Clamps an action to the arena `[lo, hi]²`.
-pub fn clamp_action(a: Point, arena: [f64; 4]) -> Point {
-    [
-        a[0].clamp(arena[0], arena[2]),
-        a[1].clamp(arena[1], arena[3]),
-    ]
-}
-
-/// Runs approach `path` (may be empty: already touching) and then `push` in a fresh twin.
+/// Runs approach `path` (may be empty: already touching) and then `push` in a fresh twin
+/// built from `spec` (whose pusher drive the executor also plans with).
 #[allow(clippy::too_many_arguments)]
 pub fn run(
-    spec: &TwinSpec,
-    model: &PusherModel,
+    spec: &WorldParts,
     ctx: &PushCtx<'_>,
     arena: [f64; 4],
     pose: [f64; 3],
@@ -90,7 +82,12 @@ pub fn run(
     check: Option<&GoalCheck<'_>>,
     max_steps: u32,
 ) -> Outcome {
-    let mut twin = Twin::new(spec, pose, pusher, pusher_vel);
+    let model = &spec.pusher;
+    let start = PusherState {
+        p: pusher,
+        v: pusher_vel,
+    };
+    let mut twin = PhysicsWorld::build(spec, pose, start);
     let mut steps = 0;
     let mut success_step = None;
     let mut best_cov: f64 = 0.0;
@@ -98,12 +95,11 @@ pub fn run(
     if let Some((points, speed)) = path {
         let mut f = PathFollower::new(points.to_vec(), speed);
         while steps < max_steps {
-            let p = twin.pusher();
+            let PusherState { p, v } = twin.pusher();
             if f.finished() && dist(p, *points.last().unwrap_or(&p)) < 1.0 {
                 break;
             }
-            let a = clamp_action(f.action(p, twin.pusher_velocity(), model, ctx.prm), arena);
-            twin.step(a, model);
+            twin.step(clamp_to_box(f.action(p, v, model, ctx.prm), arena));
             steps += 1;
             let b = twin.block_pose();
             disturbance = disturbance.max(dist([b[0], b[1]], [pose[0], pose[1]]));
@@ -119,8 +115,9 @@ pub fn run(
     }
     while success_step.is_none() && !push.done && steps < max_steps {
         let b = twin.block_pose();
-        let a = push_action(ctx, &mut push, b, twin.pusher(), twin.pusher_velocity());
-        twin.step(clamp_action(a, arena), model);
+        let PusherState { p, v } = twin.pusher();
+        let a = push_action(ctx, &mut push, b, p, v);
+        twin.step(clamp_to_box(a, arena));
         steps += 1;
         if let Some(chk) = check {
             let c = chk.coverage(twin.block_pose());
@@ -130,10 +127,11 @@ pub fn run(
             }
         }
     }
+    let end = twin.pusher();
     Outcome {
         end_pose: twin.block_pose(),
-        pusher: twin.pusher(),
-        pusher_vel: twin.pusher_velocity(),
+        pusher: end.p,
+        pusher_vel: end.v,
         steps,
         success_step,
         coverage: best_cov,

@@ -10,10 +10,10 @@
 
 use super::body::Block;
 use super::executor::{ExecParams, PathFollower};
-use super::geom::{Point, add, dist, scale};
-use super::pusher::PusherModel;
-use super::rollout::{GoalCheck, clamp_action};
-use super::twin::{Twin, TwinSpec};
+use super::geom::{Point, add, clamp_to_box, dist, scale};
+use super::rollout::GoalCheck;
+use pushbench_planar::pusher::PusherState;
+use pushbench_sim::physics::{PhysicsWorld, WorldParts};
 
 /// Pusher speed of a sweep, px/step.
 pub const SWEEP_SPEED_PX: f64 = 7.0;
@@ -65,10 +65,8 @@ pub struct Sweep {
 pub struct SamplerCtx<'a> {
     /// Block geometry.
     pub block: &'a Block,
-    /// The twin's make-up.
-    pub twin: &'a TwinSpec,
-    /// Pusher dynamics.
-    pub model: &'a PusherModel,
+    /// The twin's make-up (its pusher drive is the one the sweeps are planned with).
+    pub twin: &'a WorldParts,
     /// Executor limits (the sweep speed replaces the free speed).
     pub exec: &'a ExecParams,
     /// Success check.
@@ -88,7 +86,7 @@ fn rollout(
     let mut prm = *ctx.exec;
     prm.free_accel_px = 3.0;
     let mut f = PathFollower::new(points.to_vec(), SWEEP_SPEED_PX);
-    let mut twin = Twin::new(ctx.twin, pose, p, v);
+    let mut twin = PhysicsWorld::build(ctx.twin, pose, PusherState { p, v });
     let goal = ctx.check.goal;
     let mut best = (ctx.block.pose_error2(pose, goal).0.sqrt(), 0u32);
     let mut used = 0;
@@ -97,8 +95,9 @@ fn rollout(
             break;
         }
         used = k;
-        let a = f.action(twin.pusher(), twin.pusher_velocity(), ctx.model, &prm);
-        twin.step(clamp_action(a, ctx.arena), ctx.model);
+        let s = twin.pusher();
+        let a = f.action(s.p, s.v, &ctx.twin.pusher, &prm);
+        twin.step(clamp_to_box(a, ctx.arena));
         let b = twin.block_pose();
         let c = ctx.check.coverage(b);
         if ctx.check.success(c) {

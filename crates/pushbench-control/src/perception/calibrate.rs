@@ -12,14 +12,13 @@
 use pushbench_sim::geometry::Point;
 
 use super::palette::{
-    self, GOAL, GOAL_DRAW_SHIFT_PX, GOAL_REACH_PX, Rgb, WALL, WALL_LINES_PX, WALL_REACH_PX, WHITE,
+    self, GOAL, GOAL_DRAW_SHIFT_PX, GOAL_REACH_PX, Rgb, WALL, WALL_REACH_PX, WHITE,
 };
 use super::segment::Segmentation;
 use super::template::ShapeTemplate;
 use crate::ControlError;
+use pushbench_planar::constants::{ARENA_SIDE_PX, WALL_LINES_PX};
 
-/// Side of the world canvas, px.
-pub const WORLD_SIZE_PX: f64 = 512.0;
 /// Relative scale difference below which the fitted camera counts as the nominal one.
 pub const SCALE_TOLERANCE: f64 = 0.004;
 /// Offset difference (image px) below which the fitted camera counts as the nominal one.
@@ -43,7 +42,7 @@ pub struct Camera {
 impl Camera {
     /// The resize convention for a `width × height` frame of the 512-px arena.
     pub fn nominal(width: usize, height: usize) -> Camera {
-        let k = [width as f64 / WORLD_SIZE_PX, height as f64 / WORLD_SIZE_PX];
+        let k = [width as f64 / ARENA_SIDE_PX, height as f64 / ARENA_SIDE_PX];
         Camera {
             width,
             height,

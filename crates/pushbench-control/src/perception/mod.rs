@@ -11,7 +11,8 @@
 //! - **every push**: adapt the motion model that predicts the next frame ([`track`]).
 //!
 //! Nothing here reads the simulator: the input is the frame and the (redacted) task spec.
-//! [`report`] measures the accuracy against ground truth on generated frames.
+//! The harness measures the accuracy against ground truth on generated frames
+//! (`pushbench perception`).
 
 // Small fixed-size matrices and pixel windows are clearer indexed than zipped.
 #![allow(clippy::needless_range_loop)]
@@ -24,7 +25,6 @@ pub mod goal;
 pub mod palette;
 pub mod pusher;
 pub mod render_check;
-pub mod report;
 pub mod segment;
 pub mod shape_recovery;
 pub mod template;
@@ -32,10 +32,11 @@ pub mod track;
 
 use std::sync::Arc;
 
-use pushbench_sim::env::DEFAULT_GOAL;
+use pushbench_planar::constants::PUSHER_RADIUS_PX;
 use pushbench_sim::geometry::Point;
 use pushbench_sim::render::Rgb8Image;
 use pushbench_sim::spec::{ShapeSpec, TaskSpec};
+use pushbench_sim::task::DEFAULT_GOAL;
 
 use crate::ControlError;
 use basin::BasinCheck;
@@ -50,11 +51,6 @@ use shape_recovery::{RecoveredShape, ShapeEvidence};
 use template::{ShapeTemplate, angle_diff, turn_about_centroid};
 use track::Tracker;
 
-pub use report::{AccuracyConfig, AccuracyReport, accuracy_report};
-
-/// Pusher radius assumed when the spec withholds it (gym_pusht's), px; refined from the
-/// frame under `blind`.
-pub const DEFAULT_PUSHER_RADIUS_PX: f64 = 15.0;
 /// RMS colour residual above which a warm-started fit is not trusted and the block is
 /// searched for globally.
 pub const TRACK_RMS_LIMIT: f64 = 24.0;
@@ -115,7 +111,8 @@ impl Perception {
             Some(_) => Some(ShapeTemplate::from_spec(spec)?),
             None => None,
         };
-        self.pusher_radius_px = spec.pusher_radius.unwrap_or(DEFAULT_PUSHER_RADIUS_PX);
+        // Where the spec withholds it, gym_pusht's (refined from the frame under `blind`).
+        self.pusher_radius_px = spec.pusher_radius.unwrap_or(PUSHER_RADIUS_PX);
         self.spec = Some(spec.clone());
         self.recovered = None;
         self.evidence = None;

@@ -6,6 +6,7 @@
 //! on canvases at many poses: a canvas pixel whose centre has signed distance `d` to the
 //! polygon is painted when `d < reach` (up to one pixel of jitter from vertex rounding).
 
+use pushbench_planar::constants::PUSHER_RADIUS_PX;
 use pushbench_sim::render::{
     CONTACT_RED, LIGHT_GRAY, LIGHT_GREEN, LIGHT_SLATE_GRAY, ROYAL_BLUE, light_color,
 };
@@ -62,10 +63,10 @@ pub const BLOCK_FILL_DEPTH_PX: f64 = 2.25;
 /// How far outside the goal polygon its green reaches (filled without an outline), px.
 pub const GOAL_REACH_PX: f64 = 0.3;
 /// Radius of the pusher's painted disc about its drawn centre, px (pygame's filled circle of
-/// radius 15, measured between pixel centres).
-pub const PUSHER_DRAWN_RADIUS_PX: f64 = 15.0;
+/// the pusher's radius, 15, measured between pixel centres).
+pub const PUSHER_DRAWN_RADIUS_PX: f64 = PUSHER_RADIUS_PX;
 /// Radius of the pusher's inner disc (drawn with radius 15 − 4), px.
-pub const PUSHER_CORE_RADIUS_PX: f64 = 11.0;
+pub const PUSHER_CORE_RADIUS_PX: f64 = PUSHER_RADIUS_PX - 4.0;
 /// pygame's filled circle covers `[x0 − r, x0 + r − 1]` for an integer centre `x0`: the
 /// painted disc is centred half a pixel up-left of the rounded position, px.
 pub const PUSHER_DRAW_SHIFT_PX: f64 = -0.5;
@@ -75,8 +76,6 @@ pub const PUSHER_DRAW_SHIFT_PX: f64 = -0.5;
 pub const BLOCK_DRAW_SHIFT_PX: [f64; 2] = [-0.30, 0.05];
 /// The same shift for the goal's plain fill (theory: −0.5 px in x; measured −0.45).
 pub const GOAL_DRAW_SHIFT_PX: [f64; 2] = [-0.45, 0.0];
-/// The wall centre lines (segments of radius 2 at 5 and 506 px on both axes), px.
-pub const WALL_LINES_PX: [f64; 2] = [5.0, 506.0];
 /// How far from its centre line a wall is painted, px.
 pub const WALL_REACH_PX: f64 = 2.5;
 

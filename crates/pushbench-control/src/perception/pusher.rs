@@ -32,10 +32,10 @@ pub struct PusherEstimate {
 
 /// Radii of the painted disc for a pusher of `radius_px` (15 in gym_pusht): outer, inner.
 pub fn drawn_radii(radius_px: f64) -> (f64, f64) {
-    let scale = radius_px / 15.0;
+    let scale = radius_px / PUSHER_DRAWN_RADIUS_PX;
     (
         PUSHER_DRAWN_RADIUS_PX * scale,
-        radius_px - (15.0 - PUSHER_CORE_RADIUS_PX),
+        radius_px - (PUSHER_DRAWN_RADIUS_PX - PUSHER_CORE_RADIUS_PX),
     )
 }
 

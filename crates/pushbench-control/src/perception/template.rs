@@ -489,6 +489,26 @@ fn cached(
     Ok(t)
 }
 
+/// Error of an estimate against the truth: (position px, angle deg), comparing modulo the
+/// template's true symmetry.
+pub fn pose_error(template: &ShapeTemplate, est: [f64; 3], truth: [f64; 3]) -> (f64, f64) {
+    pose_error_under(template, est, truth, template.symmetry.order)
+}
+
+/// As [`pose_error`], modulo a given symmetry order.
+pub fn pose_error_under(
+    template: &ShapeTemplate,
+    est: [f64; 3],
+    truth: [f64; 3],
+    order: usize,
+) -> (f64, f64) {
+    let e = template.equivalent_under(est, truth[2], order);
+    (
+        (e[0] - truth[0]).hypot(e[1] - truth[1]),
+        angle_diff(e[2], truth[2]).abs().to_degrees(),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

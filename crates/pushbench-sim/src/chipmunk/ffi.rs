@@ -167,14 +167,6 @@ unsafe extern "C" {
     pub fn cpShapeSetFilter(shape: *mut cpShape, filter: cpShapeFilter);
     pub fn cpShapeSetUserData(shape: *mut cpShape, data: *mut c_void);
     pub fn cpShapeGetUserData(shape: *const cpShape) -> *mut c_void;
-    pub fn cpShapeGetCenterOfGravity(shape: *const cpShape) -> cpVect;
 
     pub fn cpArbiterGetCount(arb: *const cpArbiter) -> c_int;
-    pub fn cpMomentForPoly(
-        mass: f64,
-        count: c_int,
-        verts: *const cpVect,
-        offset: cpVect,
-        radius: f64,
-    ) -> f64;
 }

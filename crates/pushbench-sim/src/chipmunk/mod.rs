@@ -288,12 +288,6 @@ impl Space {
         }
     }
 
-    /// `cpShapeGetCenterOfGravity`, body coordinates, px.
-    pub fn shape_center_of_gravity(&self, shape: ShapeId) -> [f64; 2] {
-        // SAFETY: valid shape owned by self.
-        unsafe { a(ffi::cpShapeGetCenterOfGravity(self.shape(shape))) }
-    }
-
     /// `cpShapeSetFilter` with group 0 and the given category and mask bits.
     pub fn set_shape_filter(&mut self, shape: ShapeId, categories: u32, mask: u32) {
         let filter = ffi::cpShapeFilter {
@@ -541,14 +535,6 @@ impl Drop for Space {
             ffi::cpSpaceFree(space);
         }
     }
-}
-
-/// `cpMomentForPoly(mass, verts, offset, radius)`: the moment of inertia of a polygon about
-/// the body origin, mass·px² (pymunk's `moment_for_poly`).
-pub fn moment_for_poly(mass: f64, verts: &[[f64; 2]], offset: [f64; 2], radius: f64) -> f64 {
-    let cv: Vec<ffi::cpVect> = verts.iter().map(|&p| v(p)).collect();
-    // SAFETY: `cv` holds `len` vertices and outlives the call.
-    unsafe { ffi::cpMomentForPoly(mass, cv.len() as c_int, cv.as_ptr(), v(offset), radius) }
 }
 
 /// A free-standing body used only for its transform (gym_pusht's `get_goal_pose_body`):

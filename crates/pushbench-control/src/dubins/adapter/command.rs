@@ -12,11 +12,11 @@
 
 use pushbench_sim::geometry::Point;
 
-use super::pusher::PusherModel;
 use super::shape::BlockShape;
 use crate::dubins::algorithm::FlatPushing;
 use crate::dubins::algorithm::limit_surface::cross;
 use crate::dubins::algorithm::se2::{Pose, norm, rotate, sub, to_body, wrap_angle};
+use pushbench_planar::pusher::{PusherModel, PusherState};
 
 /// The quasi-static one-step model of pusher and block.
 #[derive(Debug, Clone, Copy)]
@@ -62,10 +62,10 @@ impl StepModel<'_> {
         target: Point,
     ) -> StepState {
         let c2 = self.shape.limit_surface.c2();
-        let dt = self.pusher.step_s() / f64::from(self.pusher.substeps());
+        let dt = self.pusher.dt_s();
         let (mut pose, mut bv, mut p, mut v) = (pose, block_vel, p, v);
         for _ in 0..self.pusher.substeps() {
-            (p, v) = self.pusher.substep(p, v, target);
+            PusherState { p, v } = self.pusher.substep(PusherState { p, v }, target);
             pose = [
                 pose[0] + bv[0] * dt,
                 pose[1] + bv[1] * dt,

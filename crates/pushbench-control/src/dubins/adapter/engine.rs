@@ -5,6 +5,7 @@
 //! short of the goal. A pusher that starts inside the letter's outline (in a hole) escapes
 //! through the nearest outer edge first.
 
+use pushbench_planar::pusher::{PusherModel, PusherState};
 use pushbench_sim::geometry::Point;
 use pushbench_sim::spec::TaskSpec;
 
@@ -14,7 +15,6 @@ use super::config::AdapterConfig;
 use super::contacts::{ContactSite, contact_sites};
 use super::goal::GoalSet;
 use super::identify::Probe;
-use super::pusher::PusherModel;
 use super::shape::BlockShape;
 use crate::ControlError;
 use crate::dubins::algorithm::se2::{Pose, norm, sub, to_body, to_world, wrap_angle};
@@ -120,7 +120,7 @@ impl Adapter {
             stab: Stabilizer {
                 length_px: cfg.feedback_length_px,
             },
-            model: PusherModel::from_spec(spec),
+            model: crate::pusher::from_spec(spec, radius_px),
             arena: Arena { bounds: spec.arena },
             cfg,
             shape,
@@ -177,6 +177,14 @@ impl Adapter {
     }
 
     /// The contact sites found on the letter.
+    /// The target that best puts the pusher at `p_des` (px) moving at `v_des` (px/s) after one
+    /// step, velocity errors weighted by `vel_weight` px per px/step of error.
+    fn target(&self, p: Point, v: Point, p_des: Point, v_des: Point, vel_weight: f64) -> Point {
+        let w = vel_weight * self.model.step_s();
+        self.model
+            .action_for(PusherState { p, v }, p_des, v_des, w * w)
+    }
+
     pub fn sites(&self) -> &[ContactSite] {
         &self.sites
     }
@@ -218,7 +226,7 @@ impl Adapter {
                 Next::Go(next) => self.phase = next,
             }
         }
-        let a = action.unwrap_or_else(|| self.model.target(p, v, p, [0.0, 0.0], 1.0));
+        let a = action.unwrap_or_else(|| self.target(p, v, p, [0.0, 0.0], 1.0));
         let a = self.arena.clamp_action(a);
         if !(a[0].is_finite() && a[1].is_finite()) {
             return Err(ControlError::Invalid(
@@ -251,7 +259,7 @@ impl Adapter {
         match self.select(p, pose) {
             Some((eng, None)) => Next::Go(Phase::Track(eng, Progress::default())),
             Some((eng, Some(wps))) => Next::Go(Phase::Approach(eng, Route::new(p, wps))),
-            None => Next::Act(self.model.target(p, v, p, [0.0, 0.0], 1.0), Phase::Select),
+            None => Next::Act(self.target(p, v, p, [0.0, 0.0], 1.0), Phase::Select),
         }
     }
 
@@ -273,7 +281,7 @@ impl Adapter {
         let dir = route.direction();
         let v_des = [dir[0] * next_px / step_s, dir[1] * next_px / step_s];
         Next::Act(
-            self.model.target(p, v, p_des, v_des, 0.2),
+            self.target(p, v, p_des, v_des, 0.2),
             Phase::Approach(eng, route),
         )
     }
@@ -293,7 +301,7 @@ impl Adapter {
             p
         };
         Next::Act(
-            self.model.target(p, v, p_des, [0.0, 0.0], 0.5),
+            self.target(p, v, p_des, [0.0, 0.0], 0.5),
             Phase::Escape(target),
         )
     }

@@ -6,7 +6,6 @@
 //! - [`identify`]: probing pushes that identify the effective μ online.
 //! - [`approach`]: collision-free routes around the letter to the next contact.
 //! - [`command`]: one-step inverse that realises the method's command (force angle, travel).
-//! - [`pusher`]: the PD-driven pusher as an exact per-step map (targets ahead of the lag).
 //! - [`goal`]: goal poses, symmetric equivalents, coverage.
 //! - [`arena`]: walls and action space.
 //! - [`config`]: the `direct` and `refined` presets.
@@ -20,7 +19,6 @@ pub mod contacts;
 pub mod engine;
 pub mod goal;
 pub mod identify;
-pub mod pusher;
 pub mod shape;
 
 pub use config::AdapterConfig;

@@ -158,9 +158,7 @@ impl Adapter {
         let t = eng.flat.object_twist_per_px(kappa);
         let next = integrate_body_twist(pose, [t[0] * ds, t[1] * ds, t[2] * ds]);
         let body = self.pusher_body(eng, alpha, -self.cfg.press_px);
-        let guess = self
-            .model
-            .target(p, v, to_world(next, body), [0.0, 0.0], 0.0);
+        let guess = self.target(p, v, to_world(next, body), [0.0, 0.0], 0.0);
         if !self.cfg.step_model_conversion {
             return guess;
         }

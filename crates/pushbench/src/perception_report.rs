@@ -1,23 +1,22 @@
 //! Accuracy of perception against ground truth, on frames generated with the simulator.
 //!
-//! This is the one module of perception that touches [`Env`]: it plays the harness. A
-//! scripted pusher (driven by the true state, it is not a controller under test) walks
-//! around the block and pushes it in random directions with random offsets, so most frames
-//! show the pusher touching the block, where occlusion is worst. Each frame is rendered at
-//! the camera size and handed to a fresh [`Perception`] per episode; its estimate is compared
-//! with `env.obs()`. For shapes that are truly symmetric after simplification (I and N turn
-//! onto themselves by a half turn) angles are compared modulo the symmetry; every other shape,
-//! near-symmetric ones such as O, H, S, X and Z included, must be resolved.
+//! This is the harness, so it may see both sides: a scripted pusher (driven by the true
+//! state; it is not a controller under test) walks around the block and pushes it in random
+//! directions with random offsets, so most frames show the pusher touching the block, where
+//! occlusion is worst. Each frame is rendered at the camera size and handed to a fresh
+//! [`Perception`] per episode; its estimate is compared with `env.obs()`. For shapes that are
+//! truly symmetric after simplification (I and N turn onto themselves by a half turn) angles
+//! are compared modulo the symmetry; every other shape, near-symmetric ones such as O, H, S, X
+//! and Z included, must be resolved.
 
 use std::time::Instant;
 
+use pushbench_control::perception::Perception;
+use pushbench_control::perception::template::{ShapeTemplate, exact_sd, pose_error_under};
+use pushbench_control::scripted::ScriptedPusher;
+use pushbench_planar::constants::ARENA_SIDE_PX;
 use pushbench_sim::env::{Env, EnvConfig, Task};
-use pushbench_sim::geometry::Point;
 use pushbench_sim::spec::{TaskSpec, Visibility};
-
-use super::Perception;
-use super::template::{ShapeTemplate, angle_diff};
-use crate::ControlError;
 
 /// What to measure.
 #[derive(Debug, Clone, PartialEq)]
@@ -135,7 +134,6 @@ fn mean_quality(v: &[ShapeQuality], failures: usize) -> ShapeQuality {
 
 /// Compares a recovered template with the true one.
 pub fn shape_quality(recovered: &ShapeTemplate, truth: &ShapeTemplate) -> ShapeQuality {
-    use super::template::exact_sd;
     let mut dists = Vec::new();
     for ring in std::iter::once(&recovered.exterior).chain(&recovered.holes) {
         for i in 0..ring.len() {
@@ -193,7 +191,7 @@ pub struct AccuracyReport {
     /// Mean time of the first frame (calibration, goal, recovery), ms.
     pub first_frame_mean_ms: f64,
     /// Motion model after adaptation, mean over episodes: the pusher-lag coefficients
-    /// `[a, b]` and the block's follow gain (see [`super::track`]).
+    /// `[a, b]` and the block's follow gain (see `pushbench_control::perception::track`).
     pub lag_coef_mean: [f64; 2],
     /// Mean follow gain after adaptation.
     pub follow_gain_mean: f64,
@@ -250,220 +248,6 @@ pub fn quantile(v: &[f64], p: f64) -> f64 {
     s[k]
 }
 
-/// A tiny deterministic generator (xorshift64*) for the scripted pusher.
-#[derive(Debug, Clone)]
-pub struct Xorshift(u64);
-
-impl Xorshift {
-    /// Seeded generator (any seed, zero included).
-    pub fn new(seed: u64) -> Xorshift {
-        Xorshift(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
-    }
-
-    /// Uniform in [0, 1).
-    pub fn next_f64(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let v = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
-        (v >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
-/// A scripted pusher that walks around the block and pushes it, driven by the true state
-/// (frame generation for measurements; not a controller under test).
-#[derive(Debug, Clone)]
-pub struct ScriptedPusher {
-    rng: Xorshift,
-    dir: Point,
-    offset_px: f64,
-    push_left: usize,
-    pushing: bool,
-    walk_sign: f64,
-    /// When set, every push heads for this point (world px) instead of a random direction.
-    pub target: Option<Point>,
-}
-
-impl ScriptedPusher {
-    /// A seeded script.
-    pub fn new(seed: u64) -> ScriptedPusher {
-        ScriptedPusher {
-            rng: Xorshift::new(seed ^ 0x5eed_f00d),
-            dir: [1.0, 0.0],
-            offset_px: 0.0,
-            push_left: 0,
-            pushing: false,
-            walk_sign: 0.0,
-            target: None,
-        }
-    }
-
-    fn new_push(&mut self, cw: Point) {
-        if let Some(t) = self.target {
-            let d = [t[0] - cw[0], t[1] - cw[1]];
-            let l = d[0].hypot(d[1]).max(1e-9);
-            self.dir = [d[0] / l, d[1] / l];
-            self.offset_px = 0.0;
-            self.push_left = ((l / 8.0).ceil() as usize).clamp(1, 8);
-            self.pushing = false;
-            return;
-        }
-        // Toward the middle when near the walls, else anywhere.
-        let to_mid = [256.0 - cw[0], 256.0 - cw[1]];
-        let far = to_mid[0].hypot(to_mid[1]) > 110.0;
-        let a = if far {
-            to_mid[1].atan2(to_mid[0]) + (self.rng.next_f64() - 0.5) * 1.2
-        } else {
-            self.rng.next_f64() * std::f64::consts::TAU
-        };
-        self.dir = [a.cos(), a.sin()];
-        self.offset_px = (self.rng.next_f64() - 0.5) * 50.0;
-        self.push_left = 10 + (self.rng.next_f64() * 16.0) as usize;
-        self.pushing = false;
-    }
-
-    /// The next action for the true state `obs` and block outline `exterior` (body frame),
-    /// kept inside the walls.
-    pub fn act(&mut self, obs: [f64; 5], exterior: &[Point], centroid: Point) -> Point {
-        let a = self.act_unclamped(obs, exterior, centroid);
-        [a[0].clamp(20.0, 492.0), a[1].clamp(20.0, 492.0)]
-    }
-
-    fn act_unclamped(&mut self, obs: [f64; 5], exterior: &[Point], centroid: Point) -> Point {
-        let (s, c) = obs[4].sin_cos();
-        let world = |v: Point| [obs[2] + c * v[0] - s * v[1], obs[3] + s * v[0] + c * v[1]];
-        let cw = world(centroid);
-        let verts: Vec<Point> = exterior.iter().map(|&v| world(v)).collect();
-        let agent = [obs[0], obs[1]];
-        if self.push_left == 0 {
-            self.new_push(cw);
-        }
-        let d = self.dir;
-        if self.pushing {
-            self.push_left -= 1;
-            return [agent[0] + d[0] * 40.0, agent[1] + d[1] * 40.0];
-        }
-        let n = [-d[1], d[0]];
-        // Extent of the block behind its centroid along −d, and its reach.
-        let back = verts
-            .iter()
-            .map(|v| -((v[0] - cw[0]) * d[0] + (v[1] - cw[1]) * d[1]))
-            .fold(0.0, f64::max);
-        let reach = verts
-            .iter()
-            .map(|v| (v[0] - cw[0]).hypot(v[1] - cw[1]))
-            .fold(0.0, f64::max);
-        let mut start = [
-            cw[0] - d[0] * (back + 20.0) + n[0] * self.offset_px,
-            cw[1] - d[1] * (back + 20.0) + n[1] * self.offset_px,
-        ];
-        let inside = |p: Point| p.iter().all(|v| (24.0..=488.0).contains(v));
-        if !inside(start) {
-            // No room behind the block: push it toward the middle of the arena first.
-            let m = [256.0 - cw[0], 256.0 - cw[1]];
-            let l = m[0].hypot(m[1]).max(1e-9);
-            self.dir = [m[0] / l, m[1] / l];
-            self.offset_px = 0.0;
-            let d = self.dir;
-            let back = verts
-                .iter()
-                .map(|v| -((v[0] - cw[0]) * d[0] + (v[1] - cw[1]) * d[1]))
-                .fold(0.0, f64::max);
-            start = [cw[0] - d[0] * (back + 20.0), cw[1] - d[1] * (back + 20.0)];
-        }
-        let d = self.dir;
-        let to_start = [start[0] - agent[0], start[1] - agent[1]];
-        if to_start[0].hypot(to_start[1]) < 6.0 {
-            self.pushing = true;
-            self.walk_sign = 0.0;
-            return [agent[0] + d[0] * 40.0, agent[1] + d[1] * 40.0];
-        }
-        // Walk around the block on a circle clear of it, turning toward the start (the other
-        // way round when that side runs into a wall).
-        let rel = [agent[0] - cw[0], agent[1] - cw[1]];
-        let clear = reach + 22.0;
-        let ra = rel[1].atan2(rel[0]);
-        let sa = (start[1] - cw[1]).atan2(start[0] - cw[0]);
-        let diff = angle_diff(sa, ra);
-        if diff.abs() < 0.5 {
-            self.walk_sign = 0.0;
-            return start;
-        }
-        let dist = rel[0].hypot(rel[1]).max(1e-6);
-        if dist < clear - 6.0 {
-            return [
-                cw[0] + rel[0] / dist * (clear + 6.0),
-                cw[1] + rel[1] / dist * (clear + 6.0),
-            ];
-        }
-        let step = diff.abs().min(0.9);
-        if self.walk_sign == 0.0 {
-            self.walk_sign = diff.signum();
-        }
-        let a = ra + self.walk_sign * step;
-        let p = [cw[0] + a.cos() * clear, cw[1] + a.sin() * clear];
-        if inside(p) {
-            return p;
-        }
-        // That way runs into a wall: walk the other way round (and keep to it).
-        self.walk_sign = -self.walk_sign;
-        let a = ra + self.walk_sign * step;
-        [cw[0] + a.cos() * clear, cw[1] + a.sin() * clear]
-    }
-}
-
-/// A minimal state controller for developing vision in the loop: it pushes the block's
-/// centroid toward the goal position along straight pushes (no orientation control), walking
-/// around the block to get behind it. Not a benchmark controller.
-#[derive(Debug, Clone)]
-pub struct GreedyPositionController {
-    script: ScriptedPusher,
-    exterior: Vec<Point>,
-    centroid: Point,
-    goal: [f64; 3],
-}
-
-impl GreedyPositionController {
-    /// A seeded controller (the seed only matters before the first push).
-    pub fn new(seed: u64) -> GreedyPositionController {
-        GreedyPositionController {
-            script: ScriptedPusher::new(seed),
-            exterior: Vec::new(),
-            centroid: [0.0, 0.0],
-            goal: [256.0, 256.0, 0.0],
-        }
-    }
-}
-
-impl crate::Controller for GreedyPositionController {
-    fn reset(&mut self, spec: &TaskSpec) -> Result<(), ControlError> {
-        let shape = spec
-            .shape
-            .as_ref()
-            .ok_or(ControlError::MissingSpec("the block shape"))?;
-        self.exterior = shape.exterior.clone();
-        let t = ShapeTemplate::new(shape.exterior.clone(), shape.holes.clone(), &[])?;
-        self.centroid = t.centroid_px;
-        self.goal = spec.goal;
-        // Aim the centroid at where the goal pose puts it.
-        let (s, c) = spec.goal[2].sin_cos();
-        let g = [
-            spec.goal[0] + c * self.centroid[0] - s * self.centroid[1],
-            spec.goal[1] + s * self.centroid[0] + c * self.centroid[1],
-        ];
-        self.script.target = Some(g);
-        self.script.push_left = 0;
-        Ok(())
-    }
-
-    fn act(&mut self, obs: &crate::Observation) -> Result<crate::Action, ControlError> {
-        match obs {
-            crate::Observation::State(s) => Ok(self.script.act(*s, &self.exterior, self.centroid)),
-            crate::Observation::Pixels(_) => Err(ControlError::WrongObservation("pixel")),
-        }
-    }
-}
-
 /// Timed runs per frame; the fastest counts (see [`accuracy_report`]).
 pub const TIMING_REPEATS: usize = 3;
 
@@ -472,29 +256,8 @@ pub const TIMING_REPEATS: usize = 3;
 /// frame is consistent (the goal is registered with the same one).
 pub const BLIND_NEAR_SYMMETRY_PX: f64 = 2.0;
 
-/// Error of an estimate against the truth: (position px, angle deg), comparing modulo the
-/// template's true symmetry.
-pub fn pose_error(template: &ShapeTemplate, est: [f64; 3], truth: [f64; 3]) -> (f64, f64) {
-    pose_error_under(template, est, truth, template.symmetry.order)
-}
-
-/// As [`pose_error`], modulo a given symmetry order.
-pub fn pose_error_under(
-    template: &ShapeTemplate,
-    est: [f64; 3],
-    truth: [f64; 3],
-    order: usize,
-) -> (f64, f64) {
-    let e = template.equivalent_under(est, truth[2], order);
-    (
-        (e[0] - truth[0]).hypot(e[1] - truth[1]),
-        angle_diff(e[2], truth[2]).abs().to_degrees(),
-    )
-}
-
 /// Runs the measurement (see the module docs).
-pub fn accuracy_report(cfg: &AccuracyConfig) -> Result<AccuracyReport, ControlError> {
-    let err = |e: pushbench_sim::SimError| ControlError::Invalid(e.to_string());
+pub fn accuracy_report(cfg: &AccuracyConfig) -> anyhow::Result<AccuracyReport> {
     let mut rows = Vec::new();
     let mut everything = Samples::default();
     let mut lat = Vec::new();
@@ -506,9 +269,9 @@ pub fn accuracy_report(cfg: &AccuracyConfig) -> Result<AccuracyReport, ControlEr
             random_goal: cfg.random_goal,
             ..EnvConfig::benchmark(task)
         };
-        let mut env = Env::new(config.clone()).map_err(err)?;
+        let mut env = Env::new(config.clone())?;
         let block = env.block();
-        let full = TaskSpec::new(&config, env.goal(), Visibility::Full).map_err(err)?;
+        let full = TaskSpec::new(&config, env.goal(), Visibility::Full)?;
         let truth_template = ShapeTemplate::from_spec(&full)?;
         let near = truth_template.symmetry.nearest;
         let near_px = if cfg.visibility == Visibility::Blind {
@@ -529,7 +292,7 @@ pub fn accuracy_report(cfg: &AccuracyConfig) -> Result<AccuracyReport, ControlEr
         let mut shape_failures = 0;
         for &seed in &cfg.seeds {
             env.reset(Some(seed));
-            let spec = TaskSpec::new(&config, env.goal(), cfg.visibility).map_err(err)?;
+            let spec = TaskSpec::new(&config, env.goal(), cfg.visibility)?;
             let mut perception = Perception::new();
             perception.reset(&spec)?;
             let mut script = ScriptedPusher::new(seed);
@@ -596,7 +359,7 @@ pub fn accuracy_report(cfg: &AccuracyConfig) -> Result<AccuracyReport, ControlEr
                 }
                 let action = script.act(obs, &block.exterior, truth_template.centroid_px);
                 perception.note_action(action);
-                env.step(action).map_err(err)?;
+                env.step(action)?;
             }
         }
         everything.extend(&all);
@@ -639,7 +402,7 @@ impl AccuracyReport {
             "Perception accuracy at {0}×{0} ({1} visibility); errors in arena px (1 px at {0} = {2:.2} arena px) and degrees.\n\n",
             self.size_px,
             self.visibility.name(),
-            512.0 / self.size_px as f64
+            ARENA_SIDE_PX / self.size_px as f64
         );
         s.push_str("| shape | sym | frames | contact | median px | p99 px | max px | median ° | p99 ° | max ° | contact median px | contact p99 px | contact median ° | contact p99 ° | pusher median px | pusher p99 px | searches | failures |\n");
         s.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -682,5 +445,143 @@ impl AccuracyReport {
             self.block_prediction_median_px
         ));
         s
+    }
+}
+
+/// Perception against ground truth on frames generated on the fly (seeded, deterministic).
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check(report: &AccuracyReport, median_px: f64, median_deg: f64, p99_px: f64, p99_deg: f64) {
+        check_errors(report, median_px, median_deg, p99_px, p99_deg);
+        let c: usize = report.rows.iter().map(|r| r.contact.frames).sum();
+        assert!(
+            c * 4 >= report.overall.frames,
+            "too few contact frames ({c})"
+        );
+        // The frames with the pusher touching the block (where occlusion is worst) on their own.
+        for r in &report.rows {
+            let c = &r.contact;
+            assert!(
+                c.frames == 0 || (c.median_px <= median_px && c.median_deg <= median_deg),
+                "{}: in contact, median {:.2} px {:.2}°",
+                r.name,
+                c.median_px,
+                c.median_deg
+            );
+        }
+    }
+
+    fn check_errors(
+        report: &AccuracyReport,
+        median_px: f64,
+        median_deg: f64,
+        p99_px: f64,
+        p99_deg: f64,
+    ) {
+        println!("{}", report.markdown());
+        for r in &report.rows {
+            assert_eq!(r.failures, 0, "{}: unreadable frames", r.name);
+            let a = &r.all;
+            assert!(a.frames > 0, "{}: no frames", r.name);
+            assert!(
+                a.median_px <= median_px && a.median_deg <= median_deg,
+                "{}: median {:.2} px {:.2}°",
+                r.name,
+                a.median_px,
+                a.median_deg
+            );
+            assert!(
+                a.max_px <= p99_px && a.max_deg <= p99_deg,
+                "{}: worst {:.2} px {:.2}°",
+                r.name,
+                a.max_px,
+                a.max_deg
+            );
+        }
+    }
+
+    /// The T and every letter at 96×96, pusher in contact in many frames: the medians and the
+    /// worst frame (stricter than the p99 target on this small set) within the targets.
+    #[test]
+    fn accuracy_at_96_for_t_and_every_letter() {
+        let mut cfg = AccuracyConfig::all_tasks(96, 2, 20);
+        cfg.timing = false;
+        let report = accuracy_report(&cfg).unwrap();
+        check(&report, 1.0, 0.5, 3.0, 2.0);
+        assert!(report.overall.median_px <= 0.5 && report.overall.p99_px <= 1.5);
+    }
+
+    /// The same at 512×512 (the canvas itself) on a few shapes, with random goals.
+    #[test]
+    fn accuracy_at_512() {
+        let mut cfg = AccuracyConfig::all_tasks(512, 1, 12);
+        cfg.tasks = vec![
+            Task::PushT,
+            Task::Alphabet('B'),
+            Task::Alphabet('O'),
+            Task::Alphabet('W'),
+        ];
+        cfg.random_goal = true;
+        cfg.timing = false;
+        let report = accuracy_report(&cfg).unwrap();
+        check_errors(&report, 1.0, 0.5, 3.0, 2.0);
+    }
+
+    /// The near-symmetric shapes (the O within 1.7 px of its half turn, the Z within 3.4 px) over
+    /// many episodes: no frame in the wrong basin, the p99 within the target. Before the basin
+    /// check, O seeds 4, 22 and 37 started (and stayed for a dozen frames) half a turn off.
+    #[test]
+    fn near_symmetric_shapes_are_not_flipped() {
+        let mut cfg = AccuracyConfig::all_tasks(96, 48, 16);
+        cfg.tasks = vec![Task::Alphabet('O'), Task::Alphabet('Z')];
+        cfg.timing = false;
+        let report = accuracy_report(&cfg).unwrap();
+        println!("{}", report.markdown());
+        for r in &report.rows {
+            assert_eq!(r.symmetry_order, 1, "{}", r.name);
+            assert!(
+                r.all.max_deg < 10.0,
+                "{}: a frame {:.1}° off",
+                r.name,
+                r.all.max_deg
+            );
+            assert!(
+                r.all.median_deg <= 0.5 && r.all.p99_deg <= 2.0,
+                "{}: median {:.2}°, p99 {:.2}°",
+                r.name,
+                r.all.median_deg,
+                r.all.p99_deg
+            );
+        }
+    }
+
+    #[test]
+    fn recovers_the_shape_and_tracks_it() {
+        let mut cfg = AccuracyConfig::all_tasks(96, 2, 16);
+        cfg.tasks = vec![
+            Task::PushT,
+            Task::Alphabet('B'),
+            Task::Alphabet('O'),
+            Task::Alphabet('W'),
+        ];
+        cfg.visibility = Visibility::Blind;
+        cfg.timing = false;
+        let report = accuracy_report(&cfg).unwrap();
+        println!("{}", report.markdown());
+        for r in &report.rows {
+            let q = r.shape.unwrap();
+            assert_eq!(q.failures, 0, "{}: recovery failed", r.name);
+            assert!(q.iou > 0.88 && q.mean_px < 1.5, "{}: {q:?}", r.name);
+            assert!(
+                r.all.median_px < 2.0 && r.all.median_deg < 1.0,
+                "{}: median {:.2} px {:.2}°",
+                r.name,
+                r.all.median_px,
+                r.all.median_deg
+            );
+            assert_eq!(r.failures, 0, "{}: unreadable frames", r.name);
+        }
     }
 }
