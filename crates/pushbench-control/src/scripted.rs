@@ -13,7 +13,7 @@ use crate::perception::template::{ShapeTemplate, angle_diff};
 
 /// A tiny deterministic generator (xorshift64*) for the scripted pusher.
 #[derive(Debug, Clone)]
-pub struct Xorshift(u64);
+pub(crate) struct Xorshift(u64);
 
 impl Xorshift {
     /// Seeded generator (any seed, zero included).

@@ -24,6 +24,12 @@ pub const WALL_INNER: [f64; 2] = [
 /// How far the walls' inner faces stand inside the arena's low and high edges, px (7 and 8):
 /// what a controller told only the arena box places the walls with.
 pub const WALL_INSET_PX: [f64; 2] = [WALL_INNER[0] - ARENA[0], ARENA[2] - WALL_INNER[1]];
+/// The walls' inner faces `[x_min, y_min, x_max, y_max]` (px) for an arena box as a task spec
+/// states it: the box inset by [`WALL_INSET_PX`].
+pub fn walls_inside(arena: [f64; 4]) -> [f64; 4] {
+    let [lo, hi] = WALL_INSET_PX;
+    [arena[0] + lo, arena[1] + lo, arena[2] - hi, arena[3] - hi]
+}
 /// Pusher disc radius, px.
 pub const PUSHER_RADIUS_PX: f64 = 15.0;
 /// PD gains of the pusher (gym_pusht's `k_p` 1/s², `k_v` 1/s):
@@ -48,5 +54,6 @@ mod tests {
         }
         assert_eq!(WALL_INNER, [7.0, 504.0]);
         assert_eq!(WALL_INSET_PX, [7.0, 8.0]);
+        assert_eq!(walls_inside(ARENA), [7.0, 7.0, 504.0, 504.0]);
     }
 }

@@ -28,7 +28,7 @@ pub mod planner;
 pub mod shape;
 pub mod track;
 
-use pushbench_planar::constants::WALL_INSET_PX;
+use pushbench_planar::constants::walls_inside;
 use pushbench_planar::pusher::PusherState;
 use pushbench_sim::geometry::Point;
 use pushbench_sim::spec::{TaskSpec, Visibility};
@@ -181,14 +181,8 @@ impl Episode {
             .iter()
             .map(|p| p.iter().map(|&v| to_world(spec.goal, v)).collect())
             .collect();
-        let a = spec.arena;
         let arena = Arena {
-            inner: [
-                a[0] + WALL_INSET_PX[0],
-                a[1] + WALL_INSET_PX[0],
-                a[2] - WALL_INSET_PX[1],
-                a[3] - WALL_INSET_PX[1],
-            ],
+            inner: walls_inside(spec.arena),
             radius_px: radius,
         };
         Ok(Episode {
@@ -202,7 +196,7 @@ impl Episode {
             goal: spec.goal,
             goal_pieces,
             arena,
-            action_bounds: a,
+            action_bounds: spec.arena,
             phase: Phase::Plan,
             last: None,
             last_contact: false,

@@ -1,14 +1,13 @@
 //! The bounded workspace: where the block's outline may go (inside the walls) and where the
 //! pusher may be sent (the action space). The spec gives the arena; gym_pusht's walls stand a
-//! few px inside it (segments at 5 px with radius 2), so the block keeps [`WALL_INSET_PX`].
+//! few px inside it (segments at 5 and 506 px with radius 2: inner faces 7 px inside the low
+//! edges, 8 px inside the high ones, [`walls_inside`]).
 
+use pushbench_planar::constants::walls_inside;
 use pushbench_sim::geometry::Point;
 
 use super::shape::BlockShape;
 use crate::dubins::algorithm::se2::Pose;
-
-/// Distance from the arena's edge to the walls' inner faces, px.
-pub const WALL_INSET_PX: f64 = 7.0;
 
 /// The arena of one task.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -20,13 +19,7 @@ pub struct Arena {
 impl Arena {
     /// Inner faces of the walls, `[x_min, y_min, x_max, y_max]`, px.
     pub fn walls(&self) -> [f64; 4] {
-        let b = self.bounds;
-        [
-            b[0] + WALL_INSET_PX,
-            b[1] + WALL_INSET_PX,
-            b[2] - WALL_INSET_PX,
-            b[3] - WALL_INSET_PX,
-        ]
+        walls_inside(self.bounds)
     }
 
     /// Smallest distance from the block's outline at `pose` to a wall (negative = through it), px.
