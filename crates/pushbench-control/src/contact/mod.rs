@@ -8,36 +8,37 @@
 //! walls get in the way, or progress stalls. See `docs/contact.md`.
 //!
 //! Module map:
-//! - [`geom`]: vector and pose helpers.
 //! - [`shape`]: the block polygon, faces, hull, distances (from the spec).
-//! - [`model`]: the quasi-static frictionless push model (and a Chipmunk-order replay).
+//! - [`model`]: a Chipmunk-order replay of the quasi-static push (the closed form is
+//!   `pushbench_planar::push_model`; vectors, polygons, Dubins words and the PD pusher are
+//!   `pushbench_planar`'s too).
 //! - [`contacts`]: the contact library (face pushes through the CoG and offset pushes).
-//! - [`dubins`]: shortest forward paths of a pushed face with asymmetric turning radii.
+//! - [`path`]: the centre of gravity's path while a face is pushed (Dubins words).
 //! - [`approach`]: collision-free disc paths around the block and their tracking.
 //! - [`planner`]: choosing the face and path that reach the goal soonest.
 //! - [`phases`]: the plan → approach → push → replan state machine.
 
 pub mod approach;
 pub mod contacts;
-pub mod dubins;
-pub mod geom;
 pub mod identify;
 pub mod model;
+pub mod path;
 pub mod phases;
 pub mod planner;
 pub mod shape;
 pub mod track;
 
 use pushbench_planar::constants::walls_inside;
+use pushbench_planar::geometry::{Point, clamp_to_box, norm, sub, to_world};
+use pushbench_planar::polygon::bounds;
+use pushbench_planar::push_model::Inertia;
 use pushbench_planar::pusher::PusherState;
-use pushbench_sim::geometry::Point;
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
 use crate::{Action, ControlError, Controller, Observation};
 use contacts::ContactLibrary;
-use geom::to_world;
 use identify::{Identifier, IdentifyConfig, Sample};
-use model::{BlockParams, ModelState, QuasiStaticModel};
+use model::{ModelState, QuasiStaticModel};
 use phases::{Context, Phase, PhaseConfig, Stats};
 use planner::{Arena, PlannerConfig};
 use shape::BlockShape;
@@ -112,7 +113,7 @@ impl ContactController {
     }
 
     /// The block parameters currently assumed (spec values or estimates).
-    pub fn params(&self) -> Option<BlockParams> {
+    pub fn params(&self) -> Option<Inertia> {
         self.episode.as_ref().map(|e| e.model.params)
     }
 }
@@ -150,7 +151,7 @@ impl Episode {
                 if m > 0.0 && i > 0.0 && c.iter().all(|v| v.is_finite()) =>
             {
                 (
-                    BlockParams {
+                    Inertia {
                         cog: c,
                         inertia_ratio_px2: i / m,
                     },
@@ -158,11 +159,11 @@ impl Episode {
                 )
             }
             _ => {
-                let prior = BlockParams {
+                let prior = Inertia {
                     cog: shape.area_centroid,
                     inertia_ratio_px2: shape.uniform_inertia_ratio_px2,
                 };
-                let b = pushbench_sim::geometry::bounds(&shape.exterior);
+                let b = bounds(&shape.exterior);
                 (
                     prior,
                     Some(Identifier::new(prior, b, IdentifyConfig::default())),
@@ -223,7 +224,7 @@ impl Episode {
                 };
                 s.pusher.v = self.model.pusher.predict(start, *action).v;
             }
-            let err = geom::norm(geom::sub(
+            let err = norm(sub(
                 [predicted.pose[0], predicted.pose[1]],
                 [s.pose[0], s.pose[1]],
             ));
@@ -250,10 +251,7 @@ impl Episode {
         if !self.last_contact {
             return;
         }
-        let moved = geom::norm(geom::sub(
-            [s.pose[0], s.pose[1]],
-            [prev.pose[0], prev.pose[1]],
-        ));
+        let moved = norm(sub([s.pose[0], s.pose[1]], [prev.pose[0], prev.pose[1]]));
         let near_wall = |pose: [f64; 3]| {
             self.shape
                 .exterior
@@ -309,7 +307,7 @@ impl Controller for ContactController {
             debug: ep.debug,
         };
         let a = phases::act(&ctx, &mut ep.phase, &s);
-        let a = geom::clamp_to_box(a, ep.action_bounds);
+        let a = clamp_to_box(a, ep.action_bounds);
         let a = if a.iter().all(|v| v.is_finite()) {
             a
         } else {

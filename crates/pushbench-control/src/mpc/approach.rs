@@ -9,8 +9,9 @@
 //! pose. The last leg runs from the node next to the contact straight down the contact normal.
 
 use super::contacts::ContactSet;
-use super::geom::{Point, Polygon, add, dist, scale, to_world};
 use pushbench_planar::constants::WALL_INNER;
+use pushbench_planar::geometry::{Point, add, dist, scale, to_world};
+use pushbench_planar::polygon::Polygon;
 use pushbench_planar::pusher::{PusherModel, PusherState};
 
 /// Clearance kept between the disc and the letter while approaching, px.
@@ -76,7 +77,7 @@ pub fn safe_speed(
         let mut f = PathFollower::new(points.to_vec(), speed);
         let mut s = PusherState { p, v };
         let guard = f.length_px() - last_leg - 0.5;
-        let start_clear = polygon.signed_distance(super::geom::to_body(pose, p));
+        let start_clear = polygon.signed_distance(pushbench_planar::geometry::to_body(pose, p));
         for _ in 0..400 {
             if f.finished() {
                 return Some(speed);
@@ -85,7 +86,7 @@ pub fn safe_speed(
             let a = f.action(s.p, s.v, model, prm);
             if checking {
                 for q in model.substep_states(s, a) {
-                    let d = polygon.signed_distance(super::geom::to_body(pose, q.p));
+                    let d = polygon.signed_distance(pushbench_planar::geometry::to_body(pose, q.p));
                     if d < (radius_px + 0.3).min(start_clear - 1.0) {
                         continue 'speeds;
                     }

@@ -5,7 +5,7 @@
 //! stop matching (gains other than assumed), a finite difference stands in until
 //! identification ([`super::identify`]) refits the gains.
 
-use super::geom::Point;
+use pushbench_planar::geometry::Point;
 use pushbench_planar::pusher::{PusherModel, PusherState};
 
 /// Tracks the pusher's unobserved velocity from the actions sent and the positions seen.

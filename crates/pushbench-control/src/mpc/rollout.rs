@@ -7,7 +7,7 @@
 
 use super::body::Block;
 use super::executor::{PathFollower, PushCtx, PushState, push_action};
-use super::geom::{Point, clamp_to_box, dist};
+use pushbench_planar::geometry::{Point, clamp_to_box, dist};
 use pushbench_planar::pusher::PusherState;
 use pushbench_sim::physics::{PhysicsWorld, WorldParts};
 

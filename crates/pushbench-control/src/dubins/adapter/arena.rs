@@ -7,7 +7,7 @@ use pushbench_planar::constants::walls_inside;
 use pushbench_sim::geometry::Point;
 
 use super::shape::BlockShape;
-use crate::dubins::algorithm::se2::Pose;
+use pushbench_planar::geometry::Pose;
 
 /// The arena of one task.
 #[derive(Debug, Clone, Copy, PartialEq)]
