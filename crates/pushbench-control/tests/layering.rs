@@ -1,27 +1,32 @@
 //! Honest layering: controllers and perception see the world only through the task spec and
-//! observations. Every `src/**/*.rs` of this crate, with its `#[cfg(test)]` items, comments and
-//! string literals removed, may name only these paths of the world crate (`pushbench_sim`):
+//! observations. Every `src/**/*.rs` of this crate, parsed with `syn` and with its
+//! `#[cfg(test)]` items left out, may name only these paths of the world crate
+//! (`pushbench_sim`):
 //!
 //! - `spec`: the task specification (geometry and physics redacted to the visibility level);
 //! - `task`: the task enum, its success rule, step limit and default goal (public knowledge);
 //! - `render`: the observation image type and the camera's look (what every frame shows);
-//! - `geometry`: a re-export of `pushbench_planar::geometry` (plain 2-D maths);
-//! - `coverage`: exact polygon overlap (plain geometry, applied to the spec's polygon);
+//! - `geometry`, `coverage`: re-exports of `pushbench_planar` (plain 2-D maths, polygon
+//!   overlap applied to the spec's polygon);
 //! - `physics`: the Chipmunk world builder. A controller's twin is its own physics hypothesis,
 //!   built from plain data it holds (the spec's pieces, its own estimates of mass, moment and
 //!   centre of gravity, the stated or default pusher drive); it never reaches the evaluation
 //!   world;
 //! - `SimError`: the world crate's error type.
 //!
-//! Never `env`, `world`, `block`, `letters`, `chipmunk` or anything else: those hold the true
-//! block (mass properties included) and the running simulation. Tests may use them (they play
-//! the harness).
+//! Never `env`, `world`, `block`, `letters` or anything else: those hold the true block (mass
+//! properties included) and the running simulation. Tests may use them (they play the
+//! harness).
 
 use std::path::{Path, PathBuf};
+
+use proc_macro2::{TokenStream, TokenTree};
+use syn::visit::{self, Visit};
 
 const ALLOWED: &[&str] = &[
     "spec", "task", "render", "geometry", "coverage", "physics", "SimError",
 ];
+const WORLD: &str = "pushbench_sim";
 
 fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
     let mut entries: Vec<_> = std::fs::read_dir(dir)
@@ -38,189 +43,137 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
-/// The code with comments, string and character literals blanked (newlines kept), so that
-/// braces and paths are only those of the code itself.
-fn code_only(src: &str) -> String {
-    let b = src.as_bytes();
-    let mut out = Vec::with_capacity(b.len());
-    let blank = |out: &mut Vec<u8>, s: &[u8]| {
-        out.extend(s.iter().map(|&c| if c == b'\n' { b'\n' } else { b' ' }));
-    };
-    let mut i = 0;
-    while i < b.len() {
-        let rest = &b[i..];
-        if rest.starts_with(b"//") {
-            let end = rest.iter().position(|&c| c == b'\n').unwrap_or(rest.len());
-            blank(&mut out, &rest[..end]);
-            i += end;
-        } else if rest.starts_with(b"/*") {
-            let (mut depth, mut k) = (0usize, 0);
-            while k < rest.len() {
-                if rest[k..].starts_with(b"/*") {
-                    depth += 1;
-                    k += 2;
-                } else if rest[k..].starts_with(b"*/") {
-                    depth -= 1;
-                    k += 2;
-                    if depth == 0 {
-                        break;
-                    }
-                } else {
-                    k += 1;
-                }
-            }
-            blank(&mut out, &rest[..k]);
-            i += k;
-        } else if let Some(len) = raw_string_len(rest) {
-            blank(&mut out, &rest[..len]);
-            i += len;
-        } else if rest[0] == b'"' {
-            let mut k = 1;
-            while k < rest.len() && rest[k] != b'"' {
-                k += if rest[k] == b'\\' { 2 } else { 1 };
-            }
-            let k = (k + 1).min(rest.len());
-            blank(&mut out, &rest[..k]);
-            i += k;
-        } else if rest[0] == b'\'' {
-            // A character literal ('x', '\n', '\'', '\u{..}'), or else a lifetime ('a).
-            let len = if rest.get(1) == Some(&b'\\') {
-                rest[3..]
-                    .iter()
-                    .position(|&c| c == b'\'')
-                    .map_or(1, |p| p + 4)
-            } else {
-                let s = &src[i + 1..];
-                s.chars()
-                    .next()
-                    .map(char::len_utf8)
-                    .filter(|&n| s[n..].starts_with('\''))
-                    .map_or(1, |n| n + 2)
-            };
-            blank(&mut out, &rest[..len]);
-            i += len;
-        } else {
-            out.push(rest[0]);
-            i += 1;
-        }
-    }
-    String::from_utf8(out).expect("blanking keeps UTF-8")
+/// Whether attributes include `#[cfg(test)]`.
+fn is_test_only(attrs: &[syn::Attribute]) -> bool {
+    attrs.iter().any(|a| {
+        a.path().is_ident("cfg") && a.parse_args::<syn::Ident>().is_ok_and(|i| i == "test")
+    })
 }
 
-/// Length of a raw string literal (`r"…"`, `r#"…"#`, `br"…"`) at the start of `s`.
-fn raw_string_len(s: &[u8]) -> Option<usize> {
-    let start = if s.starts_with(b"br") {
-        2
-    } else if s.starts_with(b"r") {
-        1
-    } else {
-        return None;
-    };
-    let hashes = s[start..].iter().take_while(|&&c| c == b'#').count();
-    if s.get(start + hashes) != Some(&b'"') {
-        return None;
-    }
-    let mut close = vec![b'"'];
-    close.extend(std::iter::repeat_n(b'#', hashes));
-    let body = start + hashes + 1;
-    let end = s[body..]
-        .windows(close.len())
-        .position(|w| w == close.as_slice())?;
-    Some(body + end + close.len())
-}
+/// Collects the segment named after every `pushbench_sim` (in paths, `use` trees and macro
+/// bodies), with its line; `None` for an alias or a bare crate import.
+#[derive(Default)]
+struct WorldPaths(Vec<(usize, Option<String>)>);
 
-/// The code with every item carrying `#[cfg(test)]` blanked (through its matching brace, or
-/// its `;` for a brace-less item such as a `use`; newlines kept).
-fn strip_cfg_test(code: &str) -> String {
-    let mut out = String::with_capacity(code.len());
-    let mut rest = code;
-    while let Some(at) = rest.find("#[cfg(test)]") {
-        out.push_str(&rest[..at]);
-        let item = &rest[at..];
-        let b = item.as_bytes();
-        let (brace, semi) = (item.find('{'), item.find(';'));
-        let end = match (brace, semi) {
-            (Some(o), s) if s.is_none_or(|s| o < s) => {
-                let mut depth = 0usize;
-                let mut k = o;
-                loop {
-                    match b.get(k) {
-                        Some(b'{') => depth += 1,
-                        Some(b'}') => {
-                            depth -= 1;
-                            if depth == 0 {
-                                break k + 1;
-                            }
+impl WorldPaths {
+    fn tokens(&mut self, tokens: TokenStream) {
+        let tt: Vec<TokenTree> = tokens.into_iter().collect();
+        for (k, t) in tt.iter().enumerate() {
+            match t {
+                TokenTree::Group(g) => self.tokens(g.stream()),
+                TokenTree::Ident(i) if i == WORLD => {
+                    let next = match (tt.get(k + 1), tt.get(k + 2), tt.get(k + 3)) {
+                        (Some(TokenTree::Punct(a)), Some(TokenTree::Punct(b)), Some(seg))
+                            if a.as_char() == ':' && b.as_char() == ':' =>
+                        {
+                            Some(seg.to_string())
                         }
-                        Some(_) => {}
-                        None => panic!("unbalanced braces after #[cfg(test)]"),
-                    }
-                    k += 1;
+                        _ => None,
+                    };
+                    self.0.push((i.span().start().line, next));
                 }
+                _ => {}
             }
-            (_, Some(s)) => s + 1,
-            _ => item.len(),
-        };
-        // Keep the line count, so that reported lines are the file's.
-        out.extend(item[..end].chars().filter(|&c| c == '\n'));
-        rest = &item[end..];
+        }
     }
-    out.push_str(rest);
-    out
+
+    fn use_tree(&mut self, line: usize, tree: &syn::UseTree) {
+        match tree {
+            syn::UseTree::Path(p) => self.0.push((line, Some(p.ident.to_string()))),
+            syn::UseTree::Name(n) => self.0.push((line, Some(n.ident.to_string()))),
+            syn::UseTree::Rename(r) => self.0.push((line, Some(r.ident.to_string()))),
+            syn::UseTree::Glob(_) => self.0.push((line, Some("*".into()))),
+            syn::UseTree::Group(g) => g.items.iter().for_each(|t| self.use_tree(line, t)),
+        }
+    }
 }
 
-/// The first path segments named after each `pushbench_sim` in `code` (groups expanded one
-/// level: `pushbench_sim::{spec::TaskSpec, env}` names `spec` and `env`); `None` for a
-/// `pushbench_sim` not followed by `::` (an alias or a bare crate import).
-fn world_paths(code: &str) -> Vec<(usize, Option<String>)> {
-    let ident = |s: &str| -> String {
-        s.chars()
-            .take_while(|c| c.is_alphanumeric() || *c == '_')
-            .collect()
-    };
-    let mut found = Vec::new();
-    for (at, _) in code.match_indices("pushbench_sim") {
-        let before = code[..at].chars().next_back();
-        if before.is_some_and(|c| c.is_alphanumeric() || c == '_') {
-            continue;
-        }
-        let line = code[..at].matches('\n').count() + 1;
-        let after = code[at + "pushbench_sim".len()..].trim_start();
-        let Some(path) = after.strip_prefix("::") else {
-            found.push((line, None));
-            continue;
+impl<'ast> Visit<'ast> for WorldPaths {
+    fn visit_item(&mut self, i: &'ast syn::Item) {
+        let attrs = match i {
+            syn::Item::Const(x) => &x.attrs,
+            syn::Item::Enum(x) => &x.attrs,
+            syn::Item::ExternCrate(x) => &x.attrs,
+            syn::Item::Fn(x) => &x.attrs,
+            syn::Item::Impl(x) => &x.attrs,
+            syn::Item::Macro(x) => &x.attrs,
+            syn::Item::Mod(x) => &x.attrs,
+            syn::Item::Static(x) => &x.attrs,
+            syn::Item::Struct(x) => &x.attrs,
+            syn::Item::Trait(x) => &x.attrs,
+            syn::Item::Type(x) => &x.attrs,
+            syn::Item::Union(x) => &x.attrs,
+            syn::Item::Use(x) => &x.attrs,
+            _ => return visit::visit_item(self, i),
         };
-        let path = path.trim_start();
-        if let Some(group) = path.strip_prefix('{') {
-            let mut depth = 0usize;
-            let mut item_start = true;
-            for (k, c) in group.char_indices() {
-                match c {
-                    '{' => depth += 1,
-                    '}' if depth == 0 => break,
-                    '}' => depth -= 1,
-                    ',' if depth == 0 => item_start = true,
-                    c if item_start && depth == 0 && !c.is_whitespace() => {
-                        found.push((line, Some(ident(&group[k..]))));
-                        item_start = false;
-                    }
-                    _ => {}
-                }
-            }
-        } else {
-            found.push((line, Some(ident(path))));
+        if !is_test_only(attrs) {
+            visit::visit_item(self, i);
         }
     }
+
+    fn visit_impl_item(&mut self, i: &'ast syn::ImplItem) {
+        if let syn::ImplItem::Fn(f) = i
+            && is_test_only(&f.attrs)
+        {
+            return;
+        }
+        visit::visit_impl_item(self, i);
+    }
+
+    fn visit_item_use(&mut self, u: &'ast syn::ItemUse) {
+        let mut tree = &u.tree;
+        // `use ::pushbench_sim…` and `use pushbench_sim…` alike; groups at the top level too.
+        let line = u.use_token.span.start().line;
+        let mut roots = vec![tree];
+        if let syn::UseTree::Group(g) = tree {
+            roots = g.items.iter().collect();
+        }
+        for root in roots {
+            tree = root;
+            match tree {
+                syn::UseTree::Path(p) if p.ident == WORLD => self.use_tree(line, &p.tree),
+                syn::UseTree::Name(n) if n.ident == WORLD => self.0.push((line, None)),
+                syn::UseTree::Rename(r) if r.ident == WORLD => self.0.push((line, None)),
+                _ => {}
+            }
+        }
+    }
+
+    fn visit_path(&mut self, p: &'ast syn::Path) {
+        let segs: Vec<_> = p.segments.iter().collect();
+        if segs.first().is_some_and(|s| s.ident == WORLD) {
+            let line = segs[0].ident.span().start().line;
+            self.0
+                .push((line, segs.get(1).map(|s| s.ident.to_string())));
+        }
+        visit::visit_path(self, p);
+    }
+
+    fn visit_macro(&mut self, m: &'ast syn::Macro) {
+        self.tokens(m.tokens.clone());
+        visit::visit_macro(self, m);
+    }
+
+    fn visit_item_extern_crate(&mut self, e: &'ast syn::ItemExternCrate) {
+        if e.ident == WORLD {
+            self.0.push((e.ident.span().start().line, None));
+        }
+    }
+}
+
+fn violations(src: &str) -> Vec<String> {
+    let file = syn::parse_file(src).expect("a source file syn can parse");
+    let mut found = WorldPaths::default();
+    found.visit_file(&file);
     found
-}
-
-fn violations(code: &str) -> Vec<String> {
-    world_paths(&strip_cfg_test(&code_only(code)))
+        .0
         .into_iter()
         .filter_map(|(line, seg)| match seg {
             Some(s) if ALLOWED.contains(&s.as_str()) => None,
-            Some(s) => Some(format!("line {line}: pushbench_sim::{s}")),
-            None => Some(format!("line {line}: pushbench_sim without a path")),
+            Some(s) => Some(format!("line {line}: {WORLD}::{s}")),
+            None => Some(format!(
+                "line {line}: {WORLD} without a path (alias or crate import)"
+            )),
         })
         .collect()
 }
@@ -246,29 +199,31 @@ fn controllers_and_perception_import_only_the_spec_task_and_observation_types() 
 }
 
 #[test]
-fn the_scanner_sees_grouped_and_aliased_paths_and_skips_tests_comments_and_strings() {
+fn the_scanner_sees_grouped_aliased_and_macro_paths_and_skips_tests_and_comments() {
     let src = r##"
 use pushbench_sim::spec::TaskSpec;
 use pushbench_sim::{task::Task, env::Env};
 use pushbench_sim as sim;
 // use pushbench_sim::world::World;
-/* pushbench_sim::block { */
-const S: &str = "pushbench_sim::letters {";
-const R: &str = r#"pushbench_sim::chipmunk"#;
-const C: char = '{';
-fn f<'a>(x: &'a str) -> &'a str { x }
+const S: &str = "pushbench_sim::letters";
 #[cfg(test)]
 mod tests {
     use pushbench_sim::env::Env;
-    fn g() { if true { let _ = '}'; } }
 }
 #[cfg(test)]
 use pushbench_sim::world::World;
 fn h() -> pushbench_sim::block::BlockGeometry { todo!() }
+fn g() { let _ = format!("{:?}", pushbench_sim::world::WALLS); }
+struct X;
+impl X {
+    #[cfg(test)]
+    fn t() { let _ = pushbench_sim::letters::LETTERS; }
+}
 "##;
     let v = violations(src);
-    assert_eq!(v.len(), 3, "{v:?}");
+    assert_eq!(v.len(), 4, "{v:?}");
     assert!(v[0].starts_with("line 3:") && v[0].ends_with("pushbench_sim::env"));
-    assert!(v[1].starts_with("line 4:") && v[1].ends_with("without a path"));
-    assert!(v[2].starts_with("line 18:") && v[2].ends_with("pushbench_sim::block"));
+    assert!(v[1].starts_with("line 4:") && v[1].contains("without a path"));
+    assert!(v[2].starts_with("line 13:") && v[2].ends_with("pushbench_sim::block"));
+    assert!(v[3].starts_with("line 14:") && v[3].ends_with("pushbench_sim::world"));
 }
