@@ -143,7 +143,7 @@ pub struct ArmEnv {
 impl ArmEnv {
     /// Builds the environment (reset it before use).
     pub fn new(config: ArmEnvConfig) -> Result<ArmEnv, ArmError> {
-        let block = config.planar.task.block()?;
+        let block = pushbench_sim::block::for_task(config.planar.task)?;
         let planar = Env::new(config.planar.clone())?;
         let world = ArmWorld::new(
             config.robot,

@@ -6,10 +6,12 @@
 //! visibility graph of the start, the goal and the inflated hull's corners; corners outside
 //! the pusher's reachable box (walls) are dropped, so a route along a wall-side is refused.
 
-use super::pusher::{PusherModel, PusherState};
 use super::shape::BlockShape;
-use pushbench_planar::geometry::{Point, add, cross, dist, dot, norm, scale, sub, to_world, unit};
+use pushbench_planar::geometry::{
+    Point, add, clamp_to_box, cross, dist, dot, norm, scale, sub, to_world, unit,
+};
 use pushbench_planar::polygon::{closest_on_segment, point_in_ring, segment_segment_distance};
+use pushbench_planar::pusher::{PusherModel, PusherState};
 
 /// Length of the end of a leg, at the block, that needs only the near clearance, px.
 pub const NEAR_LEG_PX: f64 = 25.0;
@@ -264,7 +266,7 @@ pub fn follow(
     }
     let (p1, dir1) = point_along(path, s1);
     let v1 = slow * speed_at(total - s1);
-    model.action_for(s, p1, scale(dir1, v1), 0.002, bounds)
+    clamp_to_box(model.action_for(s, p1, scale(dir1, v1), 0.002), bounds)
 }
 
 #[cfg(test)]
