@@ -1,90 +1,10 @@
-//! Blind visibility: the shape recovered from the frames, and poses tracked with it.
+//! Blind visibility: controllers in the loop on shapes recovered from the frames (shape and
+//! pose accuracy against ground truth are measured by pushbench-harness).
 
-use pushbench_control::perception::report::GreedyPositionController;
-use pushbench_control::perception::{AccuracyConfig, accuracy_report};
 use pushbench_control::vision::wrap;
 use pushbench_control::{Controller, Observation};
 use pushbench_sim::env::{Env, EnvConfig, Task};
-use pushbench_sim::geometry::signed_area;
 use pushbench_sim::spec::{TaskSpec, Visibility};
-
-#[test]
-fn recovers_the_shape_and_tracks_it() {
-    let mut cfg = AccuracyConfig::all_tasks(96, 2, 16);
-    cfg.tasks = vec![
-        Task::PushT,
-        Task::Alphabet('B'),
-        Task::Alphabet('O'),
-        Task::Alphabet('W'),
-    ];
-    cfg.visibility = Visibility::Blind;
-    cfg.timing = false;
-    let report = accuracy_report(&cfg).unwrap();
-    println!("{}", report.markdown());
-    for r in &report.rows {
-        let q = r.shape.unwrap();
-        assert_eq!(q.failures, 0, "{}: recovery failed", r.name);
-        assert!(q.iou > 0.88 && q.mean_px < 1.5, "{}: {q:?}", r.name);
-        assert!(
-            r.all.median_px < 2.0 && r.all.median_deg < 1.0,
-            "{}: median {:.2} px {:.2}°",
-            r.name,
-            r.all.median_px,
-            r.all.median_deg
-        );
-        assert_eq!(r.failures, 0, "{}: unreadable frames", r.name);
-    }
-}
-
-#[test]
-fn blind_inner_controller_gets_a_shape_spec() {
-    let config = EnvConfig::benchmark(Task::PushT);
-    let mut env = Env::new(config.clone()).unwrap();
-    env.reset(Some(3));
-    let spec = TaskSpec::new(&config, env.goal(), Visibility::Blind).unwrap();
-    assert!(spec.shape.is_none());
-    let mut c = wrap(Box::new(GreedyPositionController::new(0)));
-    c.reset(&spec).unwrap();
-    assert!(c.inner_spec().is_none(), "no shape before the first frame");
-    c.act(&Observation::Pixels(env.render(96, false))).unwrap();
-    let inner = c.inner_spec().unwrap();
-    assert_eq!(inner.visibility, Visibility::Shape);
-    let shape = inner.shape.unwrap();
-    assert!(
-        shape.exterior.len() <= 16,
-        "{} vertices",
-        shape.exterior.len()
-    );
-    let area = signed_area(&shape.exterior).abs();
-    let pieces: f64 = shape.pieces.iter().map(|p| signed_area(p).abs()).sum();
-    assert!((area - 6300.0).abs() < 300.0, "area {area}");
-    assert!((pieces - area).abs() < 1.0, "pieces {pieces} vs {area}");
-    assert!(shape.pieces.len() <= 6, "{} pieces", shape.pieces.len());
-    let r = inner.pusher_radius.unwrap();
-    assert!((r - 15.0).abs() < 1.0, "pusher radius {r}");
-}
-
-/// Push-T seed 128 starts with the pusher across the T's stem, cutting the painted block in
-/// two: both pieces count (the first recovery used to keep the bar and a third of the stem,
-/// area 5,078 of 6,300 px², and the episode failed).
-#[test]
-fn a_block_cut_in_two_by_the_pusher_is_recovered_whole() {
-    let config = EnvConfig::benchmark(Task::PushT);
-    let mut env = Env::new(config.clone()).unwrap();
-    env.reset(Some(128));
-    let spec = TaskSpec::new(&config, env.goal(), Visibility::Blind).unwrap();
-    let mut c = wrap(Box::new(GreedyPositionController::new(0)));
-    c.reset(&spec).unwrap();
-    c.act(&Observation::Pixels(env.render(96, false))).unwrap();
-    let shape = c.inner_spec().unwrap().shape.unwrap();
-    let area = signed_area(&shape.exterior).abs();
-    assert!((area - 6300.0).abs() < 200.0, "area {area}");
-    let far = shape.exterior.iter().map(|v| v[1]).fold(f64::MIN, f64::max);
-    assert!(
-        (far - 120.0).abs() < 3.0,
-        "stem ends at y = {far} (truth 120)"
-    );
-}
 
 /// A recovered shape is never switched to its near-twin basin on the smooth model alone:
 /// with `mpc` in the loop on the I (seed 7), a basin check without the exact likelihood

@@ -5,13 +5,13 @@
 //! (`next.reward`, `next.done`, `next.success`), as in `lerobot/pusht`. The observation
 //! after the last action is not stored.
 
-use pushbench_control::controller::Observation;
-use pushbench_sim::env::{Env, EnvConfig, Task};
-use pushbench_sim::spec::{TaskSpec, Visibility};
+use pushbench_harness::frames::render_frame;
+use pushbench_harness::{EpisodeKey, EpisodeOptions, Failure, Moment, StepHook, run_episode};
+use pushbench_sim::env::{Env, Task};
 
 use crate::DemosError;
 use crate::config::ControllerFactory;
-use crate::keypoints::{N_KEYPOINTS, local_keypoints, world_keypoints};
+use crate::keypoints::{LocalKeypoints, N_KEYPOINTS, local_keypoints, world_keypoints};
 use crate::stats::ImageHistogram;
 
 /// Camera frame side, px (gym_pusht's pixel observation).
@@ -71,83 +71,128 @@ impl EpisodeRecord {
     pub fn frame(&self, k: usize) -> &[u8] {
         &self.frames[k * FRAME_BYTES..(k + 1) * FRAME_BYTES]
     }
+
+    /// A record with no frames yet, room for `cap` of them.
+    fn empty(task: Task, seed: u64, cap: usize) -> EpisodeRecord {
+        EpisodeRecord {
+            task,
+            seed,
+            frames: Vec::with_capacity((cap + 1).min(400) * FRAME_BYTES),
+            obs: Vec::with_capacity(cap + 1),
+            dp_state: Vec::with_capacity(cap + 1),
+            keypoints: Vec::with_capacity(cap + 1),
+            n_contacts: Vec::with_capacity(cap + 1),
+            actions: Vec::with_capacity(cap),
+            rewards: Vec::with_capacity(cap),
+            successes: Vec::with_capacity(cap),
+            dones: Vec::with_capacity(cap),
+            success: false,
+            final_coverage: 0.0,
+            pushes: 0,
+            image_hist: ImageHistogram::default(),
+            frame_means: Vec::new(),
+        }
+    }
+
+    /// Drops the observation side of the frame after the last action (it has no action:
+    /// the observation after the last action is not stored).
+    fn drop_final_observation(&mut self) {
+        let n = self.actions.len();
+        self.frames.truncate(n * FRAME_BYTES);
+        self.obs.truncate(n);
+        self.dp_state.truncate(n);
+        self.keypoints.truncate(n);
+        self.n_contacts.truncate(n);
+    }
 }
 
-/// Runs the expert on `task` from the reset of `seed` until success or the step limit.
+/// Runs the expert on `task` from the reset of `seed` through the harness's episode runner
+/// (so an episode ends where `pushbench eval`'s does: success, the step limit, or the block
+/// escaping the arena), recording every frame with a step hook.
 pub fn record_episode(
     task: Task,
     seed: u64,
     max_steps: Option<u32>,
     factory: &ControllerFactory,
 ) -> Result<EpisodeRecord, DemosError> {
-    let limit = max_steps.unwrap_or_else(|| task.default_max_steps());
-    let config = EnvConfig {
-        max_steps: Some(limit),
-        ..EnvConfig::benchmark(task)
-    };
-    let mut env = Env::new(config)?;
-    let kp_local = local_keypoints(task)?;
-    let (mut obs, mut info) = env.reset(Some(seed));
-    let spec = TaskSpec::new(env.config(), env.goal(), Visibility::Full)?;
-    let ctrl_err = |e| DemosError::Controller {
+    let ctrl_err = |message: String| DemosError::Controller {
         task: format!("{task:?}"),
         seed,
-        message: format!("{e}"),
+        message,
     };
-    let mut controller = factory(task).map_err(ctrl_err)?;
-    controller.reset(&spec).map_err(ctrl_err)?;
-    let cap = limit as usize;
-    let mut rec = EpisodeRecord {
-        task,
-        seed,
-        frames: Vec::with_capacity(cap.min(400) * FRAME_BYTES),
-        obs: Vec::with_capacity(cap),
-        dp_state: Vec::with_capacity(cap),
-        keypoints: Vec::with_capacity(cap),
-        n_contacts: Vec::with_capacity(cap),
-        actions: Vec::with_capacity(cap),
-        rewards: Vec::with_capacity(cap),
-        successes: Vec::with_capacity(cap),
-        dones: Vec::with_capacity(cap),
-        success: false,
-        final_coverage: info.coverage,
-        pushes: 0,
-        image_hist: ImageHistogram::default(),
-        frame_means: Vec::new(),
+    let mut controller = factory(task).map_err(|e| ctrl_err(e.to_string()))?;
+    let opts = EpisodeOptions {
+        max_steps,
+        ..EpisodeOptions::state()
     };
-    loop {
-        let frame = env.render(IMAGE_SIZE, false);
+    let cap = max_steps.unwrap_or_else(|| task.default_max_steps()) as usize;
+    let mut recorder = Recorder {
+        rec: EpisodeRecord::empty(task, seed, cap),
+        kp_local: local_keypoints(task)?,
+        error: None,
+    };
+    let result = run_episode(
+        controller.as_mut(),
+        EpisodeKey::new(task, seed),
+        &opts,
+        Some(&mut recorder),
+    )?;
+    if let Some(e) = recorder.error {
+        return Err(e);
+    }
+    match &result.failure {
+        Some(Failure::Controller(message)) => return Err(ctrl_err(message.clone())),
+        Some(f) if f.is_controller_fault() => return Err(ctrl_err(f.describe())),
+        _ => {}
+    }
+    let mut rec = recorder.rec;
+    rec.drop_final_observation();
+    // The last frame ends the episode, whichever way it ended (an escape included).
+    if let Some(done) = rec.dones.last_mut() {
+        *done = true;
+    }
+    rec.success = result.success;
+    rec.final_coverage = result.final_coverage;
+    rec.pushes = result.pushes;
+    summarise_frames(&mut rec);
+    Ok(rec)
+}
+
+/// The step hook that records an episode: the observation side of a frame at every moment
+/// (after the reset and after each step), the action side after each step.
+struct Recorder {
+    rec: EpisodeRecord,
+    kp_local: &'static LocalKeypoints,
+    error: Option<DemosError>,
+}
+
+impl StepHook for Recorder {
+    fn observe(&mut self, env: &mut Env, moment: &Moment<'_>) {
+        if self.error.is_some() {
+            return;
+        }
+        let rec = &mut self.rec;
+        if let Some(t) = moment.transition {
+            rec.actions.push(t.action);
+            rec.rewards.push(t.reward);
+            rec.successes.push(t.terminated);
+            rec.dones.push(t.terminated || t.truncated);
+        }
+        let frame = render_frame(env, IMAGE_SIZE, false);
         if frame.data.len() != FRAME_BYTES {
-            return Err(DemosError::Internal(format!(
+            self.error = Some(DemosError::Internal(format!(
                 "renderer gave {} bytes for a {IMAGE_SIZE}×{IMAGE_SIZE} frame",
                 frame.data.len()
             )));
+            return;
         }
         rec.frames.extend_from_slice(&frame.data);
-        rec.obs.push(obs);
-        let bp = info.block_pose;
-        rec.dp_state
-            .push([info.pos_agent[0], info.pos_agent[1], bp[0], bp[1], bp[2]]);
-        rec.keypoints.push(world_keypoints(kp_local, bp));
-        rec.n_contacts.push(info.n_contacts);
-        let action = controller.act(&Observation::State(obs)).map_err(ctrl_err)?;
-        let step = env.step(action)?;
-        rec.actions.push(action);
-        rec.rewards.push(step.reward);
-        rec.successes.push(step.terminated);
-        let done = step.terminated || step.truncated;
-        rec.dones.push(done);
-        obs = step.obs;
-        info = step.info;
-        if done {
-            rec.success = step.terminated;
-            rec.final_coverage = info.coverage;
-            rec.pushes = info.pushes;
-            break;
-        }
+        rec.obs.push(moment.obs);
+        let (agent, bp) = (moment.info.pos_agent, moment.info.block_pose);
+        rec.dp_state.push([agent[0], agent[1], bp[0], bp[1], bp[2]]);
+        rec.keypoints.push(world_keypoints(self.kp_local, bp));
+        rec.n_contacts.push(moment.info.n_contacts);
     }
-    summarise_frames(&mut rec);
-    Ok(rec)
 }
 
 /// Fills [`EpisodeRecord::image_hist`] and [`EpisodeRecord::frame_means`] from the frames

@@ -2,9 +2,9 @@
 
 use clap::{Parser, Subcommand};
 
-use crate::{
-    bench, curriculum, demos_cmd, eval, perception_cmd, policy, render_cmd, report, rollout, soak,
-    spec_cmd,
+use crate::commands::{
+    bench, curriculum, demos, eval, perception, policy, render, report, results, rollout, soak,
+    spec,
 };
 
 /// Push-T and Push-Alphabet: a faithful, fast gym_pusht world, procedural controllers and
@@ -12,6 +12,7 @@ use crate::{
 #[derive(Debug, Parser)]
 #[command(name = "pushbench", version, about, propagate_version = true)]
 pub struct Cli {
+    /// The subcommand.
     #[command(subcommand)]
     pub command: Command,
 }
@@ -22,16 +23,16 @@ pub enum Command {
     /// Replay a JSON array of [x, y] actions from a seeded reset; print JSON lines.
     Rollout(rollout::RolloutArgs),
     /// Print the task specification JSON handed to controllers.
-    Spec(spec_cmd::SpecArgs),
+    Spec(spec::SpecArgs),
     /// Write the camera frame after a reset and actions (or at a state) as PNG.
-    Render(render_cmd::RenderArgs),
+    Render(render::RenderArgs),
     /// Expert demonstration datasets (LeRobot v3.0 / v2.1, diffusion_policy zarr).
-    Demos(demos_cmd::DemosArgs),
+    Demos(demos::DemosArgs),
     /// Perception accuracy (pose error vs. ground truth) and latency on generated frames.
-    Perception(perception_cmd::PerceptionArgs),
+    Perception(perception::PerceptionArgs),
     /// Draw a figure (e.g. `figure letters --out letters.png`).
     #[command(subcommand)]
-    Figure(render_cmd::FigureCommand),
+    Figure(render::FigureCommand),
     /// Control steps per second on one thread (state and pixel observations).
     Bench(bench::BenchArgs),
     /// Long random-action run: no NaN, no panic; counts blocks that escaped the arena.
@@ -48,17 +49,19 @@ pub enum Command {
     History(curriculum::HistoryArgs),
     /// Serve a controller over the JSON-lines policy protocol (stdin -> stdout).
     Policy(policy::PolicyArgs),
+    /// Re-run every row of the README's results table and print it in the README's format.
+    Results(results::ResultsArgs),
 }
 
 /// Runs one parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Rollout(args) => rollout::run(&args),
-        Command::Spec(args) => spec_cmd::run(&args),
-        Command::Render(args) => render_cmd::run(&args),
-        Command::Perception(args) => perception_cmd::run(&args),
-        Command::Demos(args) => demos_cmd::run(&args),
-        Command::Figure(cmd) => render_cmd::figure(&cmd),
+        Command::Spec(args) => spec::run(&args),
+        Command::Render(args) => render::run(&args),
+        Command::Perception(args) => perception::run(&args),
+        Command::Demos(args) => demos::run(&args),
+        Command::Figure(cmd) => render::figure(&cmd),
         Command::Bench(args) => bench::run(&args),
         Command::Soak(args) => soak::run(&args),
         Command::Eval(args) => eval::run(&args),
@@ -67,5 +70,6 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Exam(args) => curriculum::exam(&args),
         Command::History(args) => curriculum::history(&args),
         Command::Policy(args) => policy::run(&args),
+        Command::Results(args) => results::run(&args),
     }
 }

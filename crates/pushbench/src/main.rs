@@ -1,35 +1,16 @@
 //! `pushbench`: the command line of the Push-T / Push-Alphabet benchmark.
 //!
-//! Errors are reported ripgrep-style (`pushbench: ...` with their context chain) with exit
-//! code 2; nothing is written half-way.
-
-mod atomic;
-mod bench;
-mod bitmap_font;
-mod cli;
-mod csv;
-mod curriculum;
-mod demos_cmd;
-mod eval;
-mod figures;
-mod frames;
-mod perception_cmd;
-mod policy;
-mod render_cmd;
-mod report;
-mod rollout;
-mod soak;
-mod spec_cmd;
-mod task_args;
-mod video;
+//! Parses the arguments and hands them to the library ([`pushbench::cli::run`]). Errors are
+//! reported ripgrep-style (`pushbench: ...` with their context chain) with exit code 2;
+//! nothing is written half-way.
 
 use std::process::ExitCode;
 
 use clap::Parser;
 
 fn main() -> ExitCode {
-    let cli = cli::Cli::parse();
-    match cli::run(cli) {
+    let cli = pushbench::cli::Cli::parse();
+    match pushbench::cli::run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
             if is_broken_pipe(&err) {

@@ -11,7 +11,8 @@
 //! - **every push**: adapt the motion model that predicts the next frame ([`track`]).
 //!
 //! Nothing here reads the simulator: the input is the frame and the (redacted) task spec.
-//! [`report`] measures the accuracy against ground truth on generated frames.
+//! Its accuracy against ground truth is measured on the harness side, which sees the world
+//! (`pushbench_harness::perception`, the `pushbench perception` command).
 
 // Small fixed-size matrices and pixel windows are clearer indexed than zipped.
 #![allow(clippy::needless_range_loop)]
@@ -24,7 +25,6 @@ pub mod goal;
 pub mod palette;
 pub mod pusher;
 pub mod render_check;
-pub mod report;
 pub mod segment;
 pub mod shape_recovery;
 pub mod template;
@@ -49,8 +49,6 @@ use segment::Segmentation;
 use shape_recovery::{RecoveredShape, ShapeEvidence};
 use template::{ShapeTemplate, angle_diff, turn_about_centroid};
 use track::Tracker;
-
-pub use report::{AccuracyConfig, AccuracyReport, accuracy_report};
 
 /// Pusher radius assumed when the spec withholds it (gym_pusht's), px; refined from the
 /// frame under `blind`.

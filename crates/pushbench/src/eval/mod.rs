@@ -1,14 +1,15 @@
-//! `pushbench eval`: runs a benchmark and reports the paper's metrics.
+//! Evaluation: runs a benchmark through the harness's episode runner and reports the
+//! paper's metrics (`pushbench eval`, and the curriculum's practice and exam runs, all go
+//! through [`evaluate`]).
 //!
-//! Module map: [`selection`] (seeds, letters), [`episode`] (one episode), [`runner`] (the
-//! parallel pool), [`metrics`] (the metric definitions), [`summary`] (the summary object),
-//! [`table`] (the text report), [`output`] (the files of `--out`). Practice and exam runs of
-//! the curriculum go through [`evaluate`] too.
+//! Module map: [`selection`] (seeds, letters), [`pool`] (the parallel pool of episodes, with
+//! videos), [`metrics`] (the metric definitions), [`summary`] (the summary object),
+//! [`table`] (the text report), [`files`] (the files of `--out`). One episode is
+//! `pushbench_harness::run_episode`.
 
-pub mod episode;
+pub mod files;
 pub mod metrics;
-pub mod output;
-pub mod runner;
+pub mod pool;
 pub mod selection;
 pub mod summary;
 pub mod table;
@@ -19,62 +20,19 @@ use std::time::Duration;
 
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
-use pushbench_control::{ObsKind, registry};
+use pushbench_control::registry;
+use pushbench_harness::EpisodeOptions;
 use pushbench_sim::env::{Env, EnvConfig, Task};
-use pushbench_sim::spec::Visibility;
 
-use self::episode::EpisodeOptions;
-use self::runner::{RunPlan, VideoMode, VideoPlan};
-use self::selection::{LetterList, SeedRange};
+use self::pool::{RunPlan, VideoMode, VideoPlan};
+use self::selection::SeedRange;
 use self::summary::{RunConfig, Summary};
+use crate::args::{ObsArg, VisibilityArg};
 use crate::figures;
-use crate::task_args::TaskKind;
-use crate::video::DEFAULT_VIDEO_SIZE_PX;
+use crate::output::gif::DEFAULT_VIDEO_SIZE_PX;
 
 /// Most episodes one run accepts (each result is kept in memory until the end).
 pub const MAX_EPISODES: u64 = 1_000_000;
-
-/// `--obs`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ObsArg {
-    /// gym_pusht's 5-value state.
-    State,
-    /// RGB camera frames only.
-    #[value(alias = "pixels")]
-    Vision,
-}
-
-impl ObsArg {
-    /// As the controller crate's kind.
-    pub fn kind(self) -> ObsKind {
-        match self {
-            ObsArg::State => ObsKind::State,
-            ObsArg::Vision => ObsKind::Vision,
-        }
-    }
-}
-
-/// `--visibility`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum VisibilityArg {
-    /// Polygon, pusher radius, mass, inertia, friction, PD gains, time step.
-    Full,
-    /// Polygon and pusher radius only.
-    Shape,
-    /// No geometry.
-    Blind,
-}
-
-impl VisibilityArg {
-    /// As the simulator's visibility.
-    pub fn visibility(self) -> Visibility {
-        match self {
-            VisibilityArg::Full => Visibility::Full,
-            VisibilityArg::Shape => Visibility::Shape,
-            VisibilityArg::Blind => Visibility::Blind,
-        }
-    }
-}
 
 /// Options shared by `eval`, `practice` and `exam`.
 #[derive(Debug, Clone, Args)]
@@ -116,23 +74,6 @@ pub struct RunArgs {
     /// Print only the summary JSON object.
     #[arg(long)]
     pub json: bool,
-}
-
-/// Arguments of `pushbench eval`.
-#[derive(Debug, Clone, Args)]
-pub struct EvalArgs {
-    /// The task.
-    #[arg(long, value_enum, default_value = "push-t")]
-    pub task: TaskKind,
-    /// Letters of an alphabet run, comma-separated (e.g. B,C,G) [default: all 26].
-    #[arg(long, value_parser = LetterList::parse)]
-    pub letters: Option<LetterList>,
-    /// Seeds, `A..B` with both ends included, or one seed [default: 0..199 for Push-T,
-    /// 0..24 per letter for the alphabet].
-    #[arg(long, value_parser = SeedRange::parse)]
-    pub seeds: Option<SeedRange>,
-    #[command(flatten)]
-    pub run: RunArgs,
 }
 
 /// What [`evaluate`] runs: the task side of a run.
@@ -236,7 +177,7 @@ pub fn evaluate(sel: &Selection, args: &RunArgs) -> anyhow::Result<Evaluation> {
         video,
         progress: !args.json && std::io::stdout().is_terminal(),
     };
-    let outcome = runner::run(&plan)?;
+    let outcome = pool::run(&plan)?;
     let task_kind = if sel.letters.is_some() {
         "alphabet"
     } else {
@@ -265,9 +206,9 @@ pub fn evaluate(sel: &Selection, args: &RunArgs) -> anyhow::Result<Evaluation> {
     let mut written = Vec::new();
     let mut warnings = outcome.warnings;
     if let Some(dir) = &args.out {
-        let rows = output::rows(task_kind, &outcome.results);
-        let states = output::final_states(task_kind, opts.random_goal, &outcome.results);
-        output::write_all(dir, &summary, &rows, &states)?;
+        let rows = files::rows(task_kind, &outcome.results);
+        let states = files::final_states(task_kind, opts.random_goal, &outcome.results);
+        files::write_all(dir, &summary, &rows, &states)?;
         written.extend(["summary.json", "episodes.csv", "final_states.json"].map(|f| dir.join(f)));
         let tiles = tiles_of(&rows, &states);
         written.extend(write_figures(dir, &summary, &tiles, &mut warnings)?);
@@ -291,10 +232,10 @@ fn task_name(task: Task) -> String {
 
 /// Joins episode rows with their final states into figure tiles.
 pub fn tiles_of(
-    rows: &[output::EpisodeRow],
-    states: &output::FinalStates,
+    rows: &[files::EpisodeRow],
+    states: &files::FinalStates,
 ) -> Vec<figures::tiles::Tile> {
-    let by_key: std::collections::HashMap<(Option<char>, u64), &output::FinalState> = states
+    let by_key: std::collections::HashMap<(Option<char>, u64), &files::FinalState> = states
         .episodes
         .iter()
         .map(|s| ((s.letter, s.seed), s))
@@ -392,30 +333,4 @@ pub fn print(ev: &Evaluation, json: bool) -> anyhow::Result<()> {
     }
     out.flush()?;
     Ok(())
-}
-
-/// Runs `pushbench eval`.
-pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
-    let letters = match (args.task, &args.letters) {
-        (TaskKind::PushT, Some(_)) => bail!("--letters only applies to --task alphabet"),
-        (TaskKind::PushT, None) => None,
-        (TaskKind::Alphabet, l) => Some(
-            l.as_ref()
-                .map_or_else(selection::all_letters, |l| l.0.clone()),
-        ),
-    };
-    let default_seeds = if letters.is_some() {
-        SeedRange { first: 0, last: 24 }
-    } else {
-        SeedRange {
-            first: 0,
-            last: 199,
-        }
-    };
-    let sel = Selection {
-        letters,
-        seeds: args.seeds.unwrap_or(default_seeds),
-    };
-    let ev = evaluate(&sel, &args.run)?;
-    print(&ev, args.run.json)
 }

@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use pushbench_sim::env::Task;
+use pushbench_harness::EpisodeKey;
 
 /// An inclusive range of reset seeds: `0..199` is 200 seeds, `5` is one.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -97,25 +97,6 @@ impl LetterList {
     /// Parses `A,B,C` or `all` (see [`parse_letters`]).
     pub fn parse(s: &str) -> Result<LetterList, String> {
         parse_letters(s).map(LetterList)
-    }
-}
-
-/// One episode to run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub struct EpisodeKey {
-    /// The letter (None for Push-T); sorts before the seed, so results group by letter.
-    pub letter: Option<char>,
-    /// The reset seed.
-    pub seed: u64,
-}
-
-impl EpisodeKey {
-    /// The task of this episode.
-    pub fn task(&self) -> Task {
-        match self.letter {
-            Some(c) => Task::Alphabet(c),
-            None => Task::PushT,
-        }
     }
 }
 

@@ -6,7 +6,8 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::letters_chart::centred;
-use super::{FONT, drawn, ensure_fonts, write_png};
+use super::{FONT, drawn, ensure_fonts};
+use crate::output::png::write_png;
 
 const WIDTH_PX: u32 = 1000;
 const HEIGHT_PX: u32 = 520;

@@ -5,7 +5,8 @@ use pushbench_sim::env::{DEFAULT_GOAL, Env, EnvConfig, Task};
 use pushbench_sim::letters::{LETTERS, letter_stats};
 use pushbench_sim::render::Rgb8Image;
 
-use super::text::{blit, draw_text, fill_rect};
+use crate::output::outline_font::draw_text;
+use crate::output::raster::{blit, fill_rect};
 
 /// Tile edge, px.
 const TILE_PX: usize = 200;
@@ -36,8 +37,8 @@ pub fn letters_sheet() -> anyhow::Result<Rgb8Image> {
             &mut sheet,
             x,
             y + TILE_PX,
-            x + TILE_PX,
-            y + TILE_PX + CAPTION_PX,
+            TILE_PX,
+            CAPTION_PX,
             [255, 255, 255],
         );
         let stats = letter_stats(ch)?;

@@ -6,8 +6,9 @@ use std::path::Path;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::{FONT, drawn, ensure_fonts, write_png};
+use super::{FONT, drawn, ensure_fonts};
 use crate::eval::metrics::Metrics;
+use crate::output::png::write_png;
 
 const WIDTH_PX: u32 = 1100;
 const HEIGHT_PX: u32 = 640;

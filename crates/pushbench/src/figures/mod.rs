@@ -1,24 +1,19 @@
 //! Figures: the tile sheet of final states, the per-letter chart, the curriculum plot and
-//! the letters contact sheet; plus the text and PNG helpers they share.
+//! the letters contact sheet; plus the plotters set-up they share.
 //!
 //! Charts are drawn with plotters into an RGB buffer (DejaVu Sans, embedded, for text);
-//! tiles come from the environment's renderer via [`crate::frames`]. Every PNG is written
-//! atomically.
+//! tiles come from the environment's renderer via `pushbench_harness::frames`. Every PNG is
+//! written atomically ([`crate::output::png`]).
 
 pub mod history_chart;
 pub mod letters;
 pub mod letters_chart;
-pub mod text;
 pub mod tiles;
 
 use std::fmt::Display;
-use std::path::Path;
 use std::sync::OnceLock;
 
-use anyhow::Context;
 use plotters::style::FontStyle;
-
-use crate::atomic;
 
 /// The font family every figure uses (registered from the embedded DejaVu Sans).
 pub const FONT: &str = "sans-serif";
@@ -40,14 +35,4 @@ pub fn ensure_fonts() -> anyhow::Result<()> {
 /// A plotters result as an anyhow one (plotters' errors are not always `Send + Sync`).
 pub fn drawn<T, E: Display>(r: Result<T, E>) -> anyhow::Result<T> {
     r.map_err(|e| anyhow::anyhow!("drawing failed: {e}"))
-}
-
-/// Encodes an RGB buffer as PNG and writes it atomically.
-pub fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> anyhow::Result<()> {
-    use image::ImageEncoder;
-    let mut png = Vec::new();
-    image::codecs::png::PngEncoder::new(&mut png)
-        .write_image(rgb, width, height, image::ExtendedColorType::Rgb8)
-        .with_context(|| format!("encoding {}", path.display()))?;
-    atomic::write(path, &png)
 }

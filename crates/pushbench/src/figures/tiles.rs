@@ -7,9 +7,11 @@ use std::path::Path;
 use pushbench_sim::env::{Env, EnvConfig, Task};
 use pushbench_sim::render::Rgb8Image;
 
-use super::{FONT, drawn, ensure_fonts, write_png};
-use crate::bitmap_font::fill_rect;
-use crate::frames::{place_state, render_frame};
+use pushbench_harness::frames::{place_state, render_frame};
+
+use super::{FONT, drawn, ensure_fonts};
+use crate::output::png::write_png;
+use crate::output::raster::{blit, fill_rect};
 
 /// Default tile side, px.
 pub const TILE_PX: usize = 160;
@@ -159,23 +161,6 @@ pub fn draw(
         drawn(root.present())?;
     }
     write_png(path, w as u32, h as u32, &sheet.data)
-}
-
-/// Copies `src` into `dst` with its top-left corner at (`x`, `y`) px, clipped.
-fn blit(dst: &mut Rgb8Image, src: &Rgb8Image, x: usize, y: usize) {
-    if src.data.len() != src.width * src.height * 3 {
-        return;
-    }
-    for row in 0..src.height {
-        let dy = y + row;
-        if dy >= dst.height || x >= dst.width {
-            break;
-        }
-        let n = src.width.min(dst.width - x);
-        let d = (dy * dst.width + x) * 3;
-        let s = row * src.width * 3;
-        dst.data[d..d + n * 3].copy_from_slice(&src.data[s..s + n * 3]);
-    }
 }
 
 #[cfg(test)]

@@ -1,0 +1,403 @@
+//! One episode: reset, hand the controller its spec, then observe → act → step until the
+//! episode terminates (success), the block escapes the arena, the step limit truncates it,
+//! or the controller fails.
+//!
+//! This is the only observe → act → step loop of pushbench: `eval`, `demos` and `perception`
+//! run every episode here, so they agree on when an episode ends and why. Everything it
+//! records comes from the simulator's ground truth (coverage, pushes, escape), never from the
+//! controller. A [`StepHook`] sees the world after the reset and after every step (for GIF
+//! frames, dataset frames, perception measurements).
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::time::Instant;
+
+use pushbench_control::{Action, ControlError, Controller, ObsKind, Observation};
+use pushbench_sim::env::{Env, EnvConfig, Info, Task};
+use pushbench_sim::spec::{TaskSpec, Visibility};
+
+use crate::frames::render_frame;
+
+/// One episode to run: a task variant and a reset seed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub struct EpisodeKey {
+    /// The letter (None for Push-T); sorts before the seed, so results group by letter.
+    pub letter: Option<char>,
+    /// The reset seed.
+    pub seed: u64,
+}
+
+impl EpisodeKey {
+    /// The episode of `task` reset with `seed`.
+    pub fn new(task: Task, seed: u64) -> EpisodeKey {
+        EpisodeKey {
+            letter: task.letter(),
+            seed,
+        }
+    }
+
+    /// The task of this episode.
+    pub fn task(&self) -> Task {
+        match self.letter {
+            Some(c) => Task::Alphabet(c),
+            None => Task::PushT,
+        }
+    }
+}
+
+/// How an episode is set up (the same for every episode of a run).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EpisodeOptions {
+    /// Observation kind fed to the controller.
+    pub obs: ObsKind,
+    /// What the task spec handed to the controller reveals.
+    pub visibility: Visibility,
+    /// Camera frame side for vision observations, px.
+    pub camera_size_px: usize,
+    /// Draw goals from the seed instead of gym_pusht's fixed goal.
+    pub random_goal: bool,
+    /// Step limit override, steps (None: the task's own, 300 or 720).
+    pub max_steps: Option<u32>,
+}
+
+impl EpisodeOptions {
+    /// State observations, full visibility, the fixed goal and the task's step limit: how
+    /// demonstrations are recorded.
+    pub fn state() -> EpisodeOptions {
+        EpisodeOptions {
+            obs: ObsKind::State,
+            visibility: Visibility::Full,
+            camera_size_px: 96,
+            random_goal: false,
+            max_steps: None,
+        }
+    }
+}
+
+/// Why an episode failed, as recorded in `episodes.csv` (`failure` column).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Failure {
+    /// The step limit was reached without success.
+    Timeout,
+    /// The block left the arena (the episode ends there).
+    Escaped,
+    /// The controller returned an error from `reset` or `act`.
+    Controller(String),
+    /// The controller panicked.
+    Panic(String),
+    /// The controller's action was rejected by the simulator (non-finite or absurd).
+    InvalidAction(String),
+}
+
+impl Failure {
+    /// The text form: `timeout`, `escaped`, `controller error: ...`, `controller panic: ...`,
+    /// `invalid action: ...`.
+    pub fn describe(&self) -> String {
+        match self {
+            Failure::Timeout => "timeout".into(),
+            Failure::Escaped => "escaped".into(),
+            Failure::Controller(e) => format!("controller error: {e}"),
+            Failure::Panic(e) => format!("controller panic: {e}"),
+            Failure::InvalidAction(e) => format!("invalid action: {e}"),
+        }
+    }
+
+    /// Whether the controller itself broke, so the harness should build a fresh one.
+    pub fn controller_broke(&self) -> bool {
+        matches!(self, Failure::Controller(_) | Failure::Panic(_))
+    }
+
+    /// Whether the controller misbehaved (broke, or sent an action the world refuses), as
+    /// opposed to an episode that simply ended unsuccessfully (timeout, escape).
+    pub fn is_controller_fault(&self) -> bool {
+        self.controller_broke() || matches!(self, Failure::InvalidAction(_))
+    }
+}
+
+/// Everything recorded about one episode.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EpisodeResult {
+    /// Which episode.
+    pub key: EpisodeKey,
+    /// Reached the success criterion within the step limit.
+    pub success: bool,
+    /// Control steps taken.
+    pub steps: u32,
+    /// Pushes counted by the simulator.
+    pub pushes: u32,
+    /// Coverage at the end, [0, 1].
+    pub final_coverage: f64,
+    /// Coverage right after the reset, [0, 1].
+    pub reset_coverage: f64,
+    /// Why it failed (None on success).
+    pub failure: Option<Failure>,
+    /// Wall time of the whole episode, ms.
+    pub wall_ms: f64,
+    /// Latency of every `act` call (wall clock), ms.
+    pub act_ms: Vec<f64>,
+    /// CPU time of every `act` call on its thread, ms: the controller's own cost on one core,
+    /// independent of how loaded the machine is (≈0 for an external controller, whose work
+    /// happens in another process — its wall-clock latency is what counts there).
+    pub act_cpu_ms: Vec<f64>,
+    /// The final state observation `[ax, ay, bx, by, θ]` (px, rad): what figure tiles show.
+    pub final_state: [f64; 5],
+    /// The goal pose `[x px, y px, θ rad]`.
+    pub goal: [f64; 3],
+}
+
+/// How the world got to a [`Moment`]: the action taken and what its step returned.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Transition {
+    /// The action, px.
+    pub action: Action,
+    /// The step's reward, `clip(coverage / success_coverage, 0, 1)`.
+    pub reward: f64,
+    /// The success rule holds after the step.
+    pub terminated: bool,
+    /// The step limit was reached.
+    pub truncated: bool,
+}
+
+/// The world at one moment of an episode, as a [`StepHook`] sees it: right after the reset,
+/// or right after a step.
+#[derive(Debug, Clone, Copy)]
+pub struct Moment<'a> {
+    /// The state observation the reset or step returned.
+    pub obs: [f64; 5],
+    /// The info the reset or step returned.
+    pub info: &'a Info,
+    /// None right after the reset; else the step that led here.
+    pub transition: Option<Transition>,
+}
+
+/// Sees the environment after the reset and after every step (video frames, dataset
+/// frames, perception measurements). The last call of an episode is its final state.
+pub trait StepHook {
+    /// Called with the environment in its current state and how it got there.
+    fn observe(&mut self, env: &mut Env, moment: &Moment<'_>);
+}
+
+/// The environment configuration of an episode.
+pub fn env_config(key: &EpisodeKey, opts: &EpisodeOptions) -> EnvConfig {
+    let task = key.task();
+    EnvConfig {
+        task,
+        random_goal: opts.random_goal,
+        max_steps: Some(opts.max_steps.unwrap_or(task.default_max_steps())),
+    }
+}
+
+/// Runs one episode with `controller`. Environment construction errors (e.g. a letter that
+/// does not exist) are the caller's to catch before the run; everything the controller
+/// does wrong becomes a recorded [`Failure`].
+pub fn run_episode(
+    controller: &mut dyn Controller,
+    key: EpisodeKey,
+    opts: &EpisodeOptions,
+    mut hook: Option<&mut dyn StepHook>,
+) -> Result<EpisodeResult, pushbench_sim::SimError> {
+    let start = Instant::now();
+    let mut env = Env::new(env_config(&key, opts))?;
+    let (first_obs, info) = env.reset(Some(key.seed));
+    let spec = TaskSpec::new(env.config(), env.goal(), opts.visibility)?;
+    let mut result = EpisodeResult {
+        key,
+        success: false,
+        steps: 0,
+        pushes: info.pushes,
+        final_coverage: info.coverage,
+        reset_coverage: info.coverage,
+        failure: None,
+        wall_ms: 0.0,
+        act_ms: Vec::new(),
+        act_cpu_ms: Vec::new(),
+        final_state: first_obs,
+        goal: env.goal(),
+    };
+    if let Some(h) = hook.as_deref_mut() {
+        let moment = Moment {
+            obs: first_obs,
+            info: &info,
+            transition: None,
+        };
+        h.observe(&mut env, &moment);
+    }
+    result.failure = match guarded(|| controller.reset(&spec)) {
+        Err(f) => Some(f),
+        Ok(()) => drive(controller, &mut env, opts, &mut result, hook),
+    };
+    result.success = result.failure.is_none();
+    result.final_coverage = env.coverage();
+    result.pushes = env.pushes();
+    result.steps = env.steps();
+    result.final_state = env.obs();
+    result.wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    Ok(result)
+}
+
+/// CPU time consumed by the calling thread so far, ms (`CLOCK_THREAD_CPUTIME_ID`).
+fn thread_cpu_ms() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime only writes the timespec we pass; the clock id is a constant.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    if rc != 0 {
+        return 0.0;
+    }
+    ts.tv_sec as f64 * 1e3 + ts.tv_nsec as f64 * 1e-6
+}
+
+/// The observe → act → step loop; returns the failure, or None on success.
+fn drive(
+    controller: &mut dyn Controller,
+    env: &mut Env,
+    opts: &EpisodeOptions,
+    result: &mut EpisodeResult,
+    mut hook: Option<&mut dyn StepHook>,
+) -> Option<Failure> {
+    let limit = env.config().max_steps.unwrap_or(u32::MAX);
+    result.act_ms.reserve(limit.min(10_000) as usize);
+    result.act_cpu_ms.reserve(limit.min(10_000) as usize);
+    loop {
+        let obs = match opts.obs {
+            ObsKind::State => Observation::State(env.obs()),
+            ObsKind::Vision => Observation::Pixels(render_frame(env, opts.camera_size_px, false)),
+        };
+        let t = Instant::now();
+        let cpu = thread_cpu_ms();
+        let action = guarded(|| controller.act(&obs));
+        result.act_cpu_ms.push(thread_cpu_ms() - cpu);
+        result.act_ms.push(t.elapsed().as_secs_f64() * 1e3);
+        let action = match action {
+            Ok(a) => a,
+            Err(f) => return Some(f),
+        };
+        let step = match env.step(action) {
+            Ok(s) => s,
+            Err(e) => return Some(Failure::InvalidAction(e.to_string())),
+        };
+        if let Some(h) = hook.as_deref_mut() {
+            let moment = Moment {
+                obs: step.obs,
+                info: &step.info,
+                transition: Some(Transition {
+                    action,
+                    reward: step.reward,
+                    terminated: step.terminated,
+                    truncated: step.truncated,
+                }),
+            };
+            h.observe(env, &moment);
+        }
+        if step.terminated {
+            return None;
+        }
+        if step.info.escaped {
+            return Some(Failure::Escaped);
+        }
+        if step.truncated {
+            return Some(Failure::Timeout);
+        }
+    }
+}
+
+/// Runs a controller call, turning errors and panics into failures.
+fn guarded<T>(f: impl FnOnce() -> Result<T, ControlError>) -> Result<T, Failure> {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(Ok(v)) => Ok(v),
+        Ok(Err(e)) => Err(Failure::Controller(e.to_string())),
+        Err(payload) => {
+            let msg = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".into());
+            Err(Failure::Panic(msg))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Scripted(Vec<Result<Action, ControlError>>, bool);
+
+    impl Controller for Scripted {
+        fn reset(&mut self, _spec: &TaskSpec) -> Result<(), ControlError> {
+            Ok(())
+        }
+        fn act(&mut self, _obs: &Observation) -> Result<Action, ControlError> {
+            if self.1 {
+                panic!("boom");
+            }
+            if self.0.is_empty() {
+                return Err(ControlError::Invalid("out of actions".into()));
+            }
+            self.0.remove(0)
+        }
+    }
+
+    fn opts() -> EpisodeOptions {
+        EpisodeOptions {
+            max_steps: Some(3),
+            ..EpisodeOptions::state()
+        }
+    }
+
+    fn key() -> EpisodeKey {
+        EpisodeKey::new(Task::PushT, 0)
+    }
+
+    /// Records what the hook is shown.
+    #[derive(Default)]
+    struct Log(Vec<(u32, Option<Transition>, [f64; 5])>);
+
+    impl StepHook for Log {
+        fn observe(&mut self, env: &mut Env, moment: &Moment<'_>) {
+            assert_eq!(env.obs(), moment.obs);
+            self.0.push((env.steps(), moment.transition, moment.obs));
+        }
+    }
+
+    #[test]
+    fn timeout_after_the_step_limit() {
+        let mut c = Scripted(vec![Ok([100.0, 100.0]); 5], false);
+        let mut log = Log::default();
+        let r = run_episode(&mut c, key(), &opts(), Some(&mut log)).unwrap();
+        assert_eq!(
+            (r.success, r.steps, r.failure),
+            (false, 3, Some(Failure::Timeout))
+        );
+        assert_eq!(r.act_ms.len(), 3);
+        // The reset, then every step with its action; the last one is the final state.
+        let steps: Vec<u32> = log.0.iter().map(|m| m.0).collect();
+        assert_eq!(steps, vec![0, 1, 2, 3]);
+        assert!(log.0[0].1.is_none());
+        let last = log.0[3].1.unwrap();
+        assert_eq!(last.action, [100.0, 100.0]);
+        assert!(last.truncated && !last.terminated);
+        assert_eq!(log.0[3].2, r.final_state);
+    }
+
+    #[test]
+    fn controller_errors_panics_and_bad_actions_are_failures() {
+        let mut c = Scripted(vec![Ok([100.0, 100.0])], false);
+        let r = run_episode(&mut c, key(), &opts(), None).unwrap();
+        assert_eq!(r.steps, 1);
+        assert_eq!(
+            r.failure.as_ref().map(Failure::describe).as_deref(),
+            Some("controller error: out of actions")
+        );
+        let mut c = Scripted(vec![Ok([f64::NAN, 1.0])], false);
+        let r = run_episode(&mut c, key(), &opts(), None).unwrap();
+        let f = r.failure.unwrap();
+        assert!(f.describe().starts_with("invalid action: "));
+        assert!(f.is_controller_fault() && !f.controller_broke());
+        let mut c = Scripted(vec![], true);
+        let r = run_episode(&mut c, key(), &opts(), None).unwrap();
+        assert_eq!(r.failure, Some(Failure::Panic("boom".into())));
+        assert!(!Failure::Timeout.is_controller_fault() && !Failure::Escaped.is_controller_fault());
+    }
+}

@@ -1,0 +1,25 @@
+//! The harness of pushbench: the one place that runs episodes.
+//!
+//! Only this crate (and the binary on top of it) sees both the world and a controller. Its
+//! episode runner ([`episode::run_episode`]) resets the world, hands the controller its task
+//! spec, then observes → acts → steps until the episode succeeds, escapes, times out or the
+//! controller fails, and records the outcome from the simulator's ground truth. `pushbench
+//! eval` (and practice/exam), `pushbench demos` and `pushbench perception` all run their
+//! episodes through it; what each needs on top (GIF frames, dataset frames, perception
+//! measurements) it gets from a per-step [`episode::StepHook`].
+//!
+//! Module map: [`episode`] (the runner), [`frames`] (every camera frame the harness takes),
+//! [`perception`] (perception accuracy against ground truth, on episodes of a scripted
+//! pusher), [`error`] (what can go wrong before an episode starts).
+
+#![warn(missing_docs)]
+
+pub mod episode;
+pub mod error;
+pub mod frames;
+pub mod perception;
+
+pub use episode::{
+    EpisodeKey, EpisodeOptions, EpisodeResult, Failure, Moment, StepHook, Transition, run_episode,
+};
+pub use error::HarnessError;

@@ -1,0 +1,129 @@
+//! Options several commands share: `--task`, `--letter` and `--state` (which world),
+//! `--obs` and `--visibility` (what a controller is given).
+
+use anyhow::{Context, bail};
+use clap::{Args, ValueEnum};
+use pushbench_control::ObsKind;
+use pushbench_sim::env::{Env, EnvConfig, Task};
+use pushbench_sim::spec::Visibility;
+
+/// `push-t` or `alphabet`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TaskKind {
+    /// gym_pusht's Push-T.
+    #[value(name = "push-t")]
+    PushT,
+    /// Push-Alphabet (needs --letter).
+    Alphabet,
+}
+
+/// `--obs`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ObsArg {
+    /// gym_pusht's 5-value state.
+    State,
+    /// RGB camera frames only.
+    #[value(alias = "pixels")]
+    Vision,
+}
+
+impl ObsArg {
+    /// As the controller crate's kind.
+    pub fn kind(self) -> ObsKind {
+        match self {
+            ObsArg::State => ObsKind::State,
+            ObsArg::Vision => ObsKind::Vision,
+        }
+    }
+}
+
+/// `--visibility`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum VisibilityArg {
+    /// Polygon, pusher radius, mass, inertia, friction, PD gains, time step.
+    Full,
+    /// Polygon and pusher radius only.
+    Shape,
+    /// No geometry.
+    Blind,
+}
+
+impl VisibilityArg {
+    /// As the simulator's visibility.
+    pub fn visibility(self) -> Visibility {
+        match self {
+            VisibilityArg::Full => Visibility::Full,
+            VisibilityArg::Shape => Visibility::Shape,
+            VisibilityArg::Blind => Visibility::Blind,
+        }
+    }
+}
+
+/// The world a single-episode command runs in.
+#[derive(Debug, Clone, Args)]
+pub struct TaskArgs {
+    /// The task.
+    #[arg(long, value_enum, default_value = "push-t")]
+    pub task: TaskKind,
+    /// The letter A–Z (alphabet only).
+    #[arg(long)]
+    pub letter: Option<String>,
+}
+
+impl TaskArgs {
+    /// The selected task, with a clear error for a missing or unknown letter.
+    pub fn task(&self) -> anyhow::Result<Task> {
+        match (self.task, &self.letter) {
+            (TaskKind::PushT, None) => Ok(Task::PushT),
+            (TaskKind::PushT, Some(_)) => bail!("--letter only applies to --task alphabet"),
+            (TaskKind::Alphabet, None) => bail!("--task alphabet needs --letter A..Z"),
+            (TaskKind::Alphabet, Some(l)) => Ok(Task::Alphabet(parse_letter(l)?)),
+        }
+    }
+}
+
+/// The environment a run of `steps` steps in episodes of `episode_steps` uses (bench and
+/// soak): the selected task with its fixed goal and no step limit (the runs reset
+/// themselves). Errors on zero counts and bad task arguments.
+pub fn fixed_goal_env(task: &TaskArgs, steps: u64, episode_steps: u64) -> anyhow::Result<Env> {
+    anyhow::ensure!(
+        steps > 0 && episode_steps > 0,
+        "--steps and --episode-steps must be positive"
+    );
+    Ok(Env::new(EnvConfig {
+        task: task.task()?,
+        random_goal: false,
+        max_steps: None,
+    })?)
+}
+
+/// Parses one capital letter A–Z.
+pub fn parse_letter(s: &str) -> anyhow::Result<char> {
+    let mut chars = s.chars();
+    match (chars.next(), chars.next()) {
+        (Some(c), None) if c.is_ascii_uppercase() => Ok(c),
+        _ => bail!("unknown letter {s:?}: Push-Alphabet has the capitals A to Z"),
+    }
+}
+
+/// Parses `--state ax,ay,bx,by,theta` (px, px, px, px, rad).
+pub fn parse_state(s: &str) -> anyhow::Result<[f64; 5]> {
+    let values: Vec<f64> = s
+        .split(',')
+        .map(|v| {
+            v.trim()
+                .parse::<f64>()
+                .with_context(|| format!("--state: {v:?} is not a number"))
+        })
+        .collect::<anyhow::Result<_>>()?;
+    let state: [f64; 5] = values.try_into().map_err(|v: Vec<f64>| {
+        anyhow::anyhow!(
+            "--state needs 5 comma-separated values ax,ay,bx,by,theta, got {}",
+            v.len()
+        )
+    })?;
+    if let Some(bad) = state.iter().find(|v| !v.is_finite()) {
+        bail!("--state values must be finite, got {bad}");
+    }
+    Ok(state)
+}
