@@ -39,7 +39,8 @@ pub struct AccuracyConfig {
     pub tasks: Vec<Task>,
     /// Episode seeds per task.
     pub seeds: Vec<u64>,
-    /// Control steps per episode (one frame each, plus the reset frame).
+    /// Control steps per episode (one frame each, plus the reset frame; an episode the
+    /// scripted pushes happen to finish, or push out of the arena, ends there).
     pub steps: usize,
     /// Camera size, px (96 = gym_pusht's observation).
     pub size_px: usize,

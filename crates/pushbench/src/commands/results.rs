@@ -19,6 +19,7 @@ use serde::Deserialize;
 use crate::cli::{self, Cli};
 use crate::commands::eval::selection_of;
 use crate::eval::evaluate;
+use Source::{GymPusht, Pushbench};
 
 /// Arguments of `pushbench results`.
 #[derive(Debug, Args)]
@@ -76,8 +77,6 @@ const fn row(
         source,
     }
 }
-
-use Source::{GymPusht, Pushbench};
 
 /// The README's results table, row by row, with the command behind each.
 const ROWS: [Row; 16] = [

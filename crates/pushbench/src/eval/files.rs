@@ -4,11 +4,11 @@
 use std::path::Path;
 
 use anyhow::{Context, bail};
+use pushbench_harness::EpisodeResult;
 use serde::{Deserialize, Serialize};
 
 use super::summary::Summary;
 use crate::output::{atomic, csv};
-use pushbench_harness::EpisodeResult;
 
 /// The columns of `episodes.csv`.
 pub const CSV_HEADER: [&str; 9] = [

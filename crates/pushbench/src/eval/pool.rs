@@ -14,7 +14,6 @@ use std::time::{Duration, Instant};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use pushbench_control::{Controller, registry};
-
 use pushbench_harness::{EpisodeKey, EpisodeOptions, EpisodeResult, StepHook, run_episode};
 
 use crate::output::gif::GifRecorder;

@@ -4,10 +4,10 @@
 
 use std::collections::BTreeMap;
 
+use pushbench_harness::EpisodeResult;
 use serde::{Deserialize, Serialize};
 
 use super::metrics::{EpisodeStats, Metrics, by_letter, failure_counts, percentile};
-use pushbench_harness::EpisodeResult;
 
 /// How a run was set up (what a reader needs to reproduce it).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
