@@ -7,7 +7,7 @@
 
 use pushbench_control::perception::template::{ShapeTemplate, angle_diff};
 use pushbench_control::{Action, ControlError, Controller, Observation};
-use pushbench_sim::geometry::Point;
+use pushbench_planar::geometry::Point;
 use pushbench_sim::spec::TaskSpec;
 
 /// A tiny deterministic generator (xorshift64*) for the scripted pusher.
