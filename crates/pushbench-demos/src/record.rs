@@ -5,7 +5,7 @@
 //! (`next.reward`, `next.done`, `next.success`), as in `lerobot/pusht`. The observation
 //! after the last action is not stored.
 
-use pushbench_harness::frames::render_frame;
+use pushbench_harness::frames::camera_frame;
 use pushbench_harness::{EpisodeKey, EpisodeOptions, Failure, Moment, StepHook, run_episode};
 use pushbench_sim::env::{Env, Task};
 
@@ -178,7 +178,7 @@ impl StepHook for Recorder {
             rec.successes.push(t.terminated);
             rec.dones.push(t.terminated || t.truncated);
         }
-        let frame = render_frame(env, IMAGE_SIZE, false);
+        let frame = camera_frame(env, IMAGE_SIZE);
         if frame.data.len() != FRAME_BYTES {
             self.error = Some(DemosError::Internal(format!(
                 "renderer gave {} bytes for a {IMAGE_SIZE}×{IMAGE_SIZE} frame",

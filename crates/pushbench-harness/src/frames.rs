@@ -1,7 +1,7 @@
 //! Every camera frame the harness needs comes from here: one place to swap renderers.
 //!
-//! Observations (`--obs vision`), video frames, dataset frames, perception measurements and
-//! figure tiles all call [`render_frame`]; figures redrawn later by `pushbench report` first
+//! Observations (`--obs vision`), video frames, perception measurements and figure tiles all
+//! call [`render_frame`], dataset frames [`camera_frame`] (the same frame, borrowed); figures redrawn later by `pushbench report` first
 //! put an environment back into a saved final state with [`place_state`].
 
 use pushbench_sim::SimError;
@@ -12,6 +12,12 @@ use pushbench_sim::render::Rgb8Image;
 /// (gym_pusht's `render()` look; off for observations, on for videos).
 pub fn render_frame(env: &mut Env, size: usize, marker: bool) -> Rgb8Image {
     env.render(size, marker)
+}
+
+/// The frame a camera sees of `env` now, `size`×`size` px without the action marker,
+/// borrowed from the renderer (no copy): for hooks that only read it (dataset frames).
+pub fn camera_frame(env: &mut Env, size: usize) -> &Rgb8Image {
+    env.frame(size, None)
 }
 
 /// Puts `env` into the observed state `obs` = `[ax, ay, bx, by, θ]` (px, px, px, px, rad):
