@@ -6,7 +6,6 @@
 //! - [`controller`]: the `Controller` trait and observation types.
 //! - [`registry`]: controllers by name (`--controller NAME`), and the default one.
 //! - [`trivial`]: `hold` and `random`, baselines that exercise the harness.
-//! - [`scripted`]: a scripted pusher and a greedy position controller (frames for vision).
 //! - [`protocol`]: the JSON-lines policy protocol (both directions).
 //! - [`external`]: a controller in another process, over that protocol.
 //! - [`contact`]: the Push-T geometric contact controller (plan → approach → push → retreat).
@@ -25,7 +24,6 @@ pub mod perception;
 pub mod protocol;
 pub mod pusher;
 pub mod registry;
-pub mod scripted;
 pub mod trivial;
 pub mod vision;
 

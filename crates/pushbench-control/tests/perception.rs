@@ -1,21 +1,15 @@
-//! Perception against ground truth on frames generated on the fly (seeded, deterministic).
+//! Perception on odd frames (accuracy against ground truth is measured by pushbench-harness).
 
+use pushbench_control::ControlError;
 use pushbench_control::perception::Perception;
-use pushbench_control::scripted::GreedyPositionController;
-use pushbench_control::vision::wrap;
-use pushbench_control::{ControlError, Controller, Observation};
 use pushbench_sim::env::{Env, EnvConfig, Task};
 use pushbench_sim::render::Rgb8Image;
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
 fn spec_for(task: Task, visibility: Visibility) -> (Env, TaskSpec) {
-    spec_at(task, visibility, 0)
-}
-
-fn spec_at(task: Task, visibility: Visibility, seed: u64) -> (Env, TaskSpec) {
     let config = EnvConfig::benchmark(task);
     let mut env = Env::new(config.clone()).unwrap();
-    env.reset(Some(seed));
+    env.reset(Some(0));
     let spec = TaskSpec::new(&config, env.goal(), visibility).unwrap();
     (env, spec)
 }
@@ -74,43 +68,4 @@ fn odd_frames_are_errors() {
         p.observe(&other),
         Err(ControlError::Perception(_))
     ));
-}
-
-/// The vision controller takes pixels only and feeds the inner controller the estimate.
-#[test]
-fn vision_controller_in_the_loop() {
-    let (mut env, spec) = spec_at(Task::PushT, Visibility::Full, 4);
-    let mut c = wrap(Box::new(GreedyPositionController::new(0)));
-    c.reset(&spec).unwrap();
-    assert!(matches!(
-        c.act(&Observation::State(env.obs())),
-        Err(ControlError::WrongObservation(_))
-    ));
-    // Distance of the T's area centroid (0, 40.7 in the body frame) from the goal's.
-    let centroid = |p: [f64; 3]| {
-        let (s, c) = p[2].sin_cos();
-        [p[0] - s * 40.71, p[1] + c * 40.71]
-    };
-    let goal = centroid(env.goal());
-    let dist = |o: [f64; 5]| {
-        let c = centroid([o[2], o[3], o[4]]);
-        (c[0] - goal[0]).hypot(c[1] - goal[1])
-    };
-    let d0 = dist(env.obs());
-    let mut worst: f64 = 0.0;
-    for _ in 0..60 {
-        let frame = env.render(96, false);
-        let a = c.act(&Observation::Pixels(frame)).unwrap();
-        let est = c.last_estimate().unwrap().state;
-        let truth = env.obs();
-        worst = worst.max((est[2] - truth[2]).hypot(est[3] - truth[3]));
-        assert!((0.0..std::f64::consts::TAU).contains(&est[4]));
-        env.step(a).unwrap();
-    }
-    let d1 = dist(env.obs());
-    assert!(worst < 3.0, "perceived block off by {worst:.2} px");
-    assert!(
-        d1 < 0.5 * d0,
-        "the block did not get closer to the goal ({d0:.1} -> {d1:.1})"
-    );
 }

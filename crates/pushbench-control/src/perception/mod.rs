@@ -11,8 +11,8 @@
 //! - **every push**: adapt the motion model that predicts the next frame ([`track`]).
 //!
 //! Nothing here reads the simulator: the input is the frame and the (redacted) task spec.
-//! The harness measures the accuracy against ground truth on generated frames
-//! (`pushbench perception`).
+//! Its accuracy against ground truth is measured on the harness side, which sees the world
+//! (`pushbench_harness::perception`, the `pushbench perception` command).
 
 // Small fixed-size matrices and pixel windows are clearer indexed than zipped.
 #![allow(clippy::needless_range_loop)]

@@ -4,9 +4,9 @@
 
 use std::collections::BTreeMap;
 
+use pushbench_harness::EpisodeResult;
 use serde::{Deserialize, Serialize};
 
-use super::episode::EpisodeResult;
 use super::metrics::{EpisodeStats, Metrics, by_letter, failure_counts, percentile};
 
 /// How a run was set up (what a reader needs to reproduce it).
