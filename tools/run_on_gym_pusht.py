@@ -2,7 +2,7 @@
 """Evaluate a pushbench controller on the real gym_pusht (PyPI gym-pusht 0.1.8).
 
 The controller runs as `pushbench policy --controller NAME` and is driven over the JSON-lines
-policy protocol (DESIGN.md): one `{"reset": {"task": "push-t"}}` per episode, then one
+policy protocol (docs/contracts.md): one `{"reset": {"task": "push-t"}}` per episode, then one
 `{"obs": [...]}` (or `{"pixels": "<base64 PNG>"}` with --obs pixels) per step, each answered
 by `{"action": [x, y]}`. Episodes stop at gym_pusht's success (coverage > 0.95, from its
 info) or after 300 steps, and the script prints the same summary as `pushbench eval`:

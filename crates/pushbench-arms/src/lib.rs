@@ -5,6 +5,9 @@
 //! MuJoCo. 1 planar px = 1 mm on the table; actions and `state` observations keep the planar
 //! task's frame and layout, so the planar tasks' controllers and metrics apply unchanged.
 //!
+//! Depends on `pushbench-planar` and, of `pushbench-sim`, the task, block and reset draw (so an
+//! arm episode starts where the planar one does); never on controllers.
+//!
 //! The world knows nothing of controllers. Module map:
 //! - [`robot`]: the two arms as plain data: published kinematics (DH tables), joint limits,
 //!   link inertias, actuator gains, collision primitives, each figure with its source.

@@ -3,6 +3,10 @@
 //! Procedural controllers and perception. A controller sees only the task specification
 //! (redacted by visibility) and observations; it never reads the environment's state.
 //!
+//! Depends on `pushbench-planar` and, of `pushbench-sim`, only the task spec, the task enum,
+//! the observation image type, the world builder for its own twins and the error type
+//! (`tests/layering.rs` checks it); never on the env, the world, the block or the letters.
+//!
 //! - [`controller`]: the `Controller` trait and observation types.
 //! - [`registry`]: controllers by name (`--controller NAME`), and the default one.
 //! - [`trivial`]: `hold` and `random`, baselines that exercise the harness.

@@ -1,4 +1,4 @@
-//! The JSON-lines policy protocol of DESIGN.md, both directions, in one place.
+//! The JSON-lines policy protocol of docs/contracts.md, both directions, in one place.
 //!
 //! The harness's [`crate::external::ExternalController`] writes requests and reads replies;
 //! `pushbench policy` reads requests and writes replies. Keeping both here means the two

@@ -5,6 +5,9 @@
 //! diffusion_policy's zarr replay buffer. Pure Rust writers: arrow-rs `parquet`, `zarrs`,
 //! OpenH264 + the `mp4` crate.
 //!
+//! Depends on `pushbench-planar`, `pushbench-sim`, `pushbench-control` and `pushbench-harness`
+//! (episodes run through the harness's one loop).
+//!
 //! [`run_demos`] runs the expert on each seed (in parallel, rayon), keeps the successful
 //! episodes (or all of them), and writes them in seed order, so the output is byte-identical
 //! for any number of jobs. The dataset is written into a temporary sibling directory and

@@ -1,5 +1,8 @@
 //! The harness of pushbench: the one place that runs episodes.
 //!
+//! Depends on `pushbench-planar`, `pushbench-sim` and `pushbench-control`: it is the one crate
+//! that holds both sides.
+//!
 //! Only this crate (and the binary on top of it) sees both the world and a controller. Its
 //! episode runner ([`episode::run_episode`]) resets the world, hands the controller its task
 //! spec, then observes → acts → steps until the episode succeeds, escapes, times out or the

@@ -5,6 +5,8 @@
 //! registration and the vector environment's gymnasium API live in the Python package
 //! (`python/pushbench`); everything that costs time runs here.
 //!
+//! Depends on `pushbench-sim` and `pushbench-control` (and PyO3/numpy).
+//!
 //! - [`sim::Sim`]: one environment.
 //! - [`vector::VecSim`]: N environments stepped on Rust threads, GIL released.
 //! - [`control::NativeController`]: a controller behind `pushbench_control::Controller`.

@@ -4,6 +4,8 @@
 //! Chipmunk2D physics driven exactly as pymunk drives it, numpy-compatible seeding, the same
 //! observations, rewards, coverage and look, plus a simulator-side push counter.
 //!
+//! Depends on `pushbench-planar` only (and Chipmunk through its private binding).
+//!
 //! This crate knows nothing of controllers. Module map:
 //! - `chipmunk` (private): the only `unsafe` code: a small safe binding to Chipmunk 7.0.3.
 //! - [`physics`]: a Chipmunk world built from plain parts (the env's world, controllers' twins).

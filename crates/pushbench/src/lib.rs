@@ -1,5 +1,8 @@
 //! The library behind the `pushbench` command line.
 //!
+//! Depends on every library crate of the workspace; holds no physics, no controller and no
+//! episode loop of its own.
+//!
 //! Module map: [`cli`] (the argument parser and dispatch), [`commands`] (one module per
 //! subcommand), [`args`] (options several commands share), [`eval`] (runs a benchmark through
 //! the harness's episode runner and reports the paper's metrics), [`figures`] (the pictures

@@ -19,7 +19,7 @@ def task_spec(
     goal: Optional[Sequence[float]] = None,
     max_steps: Optional[int] = None,
 ) -> Dict[str, Any]:
-    """The task specification a controller is given (the JSON form of DESIGN.md) as a
+    """The task specification a controller is given (the JSON form of docs/contracts.md) as a
     dict: the benchmark task (fixed goal unless ``goal`` is given), redacted to
     ``visibility`` (``full``, ``shape`` or ``blind``)."""
     g = None if goal is None else [float(v) for v in goal]

@@ -1,5 +1,5 @@
 //! `pushbench policy`: serves a built-in controller over the JSON-lines policy protocol
-//! (DESIGN.md) on stdin → stdout, one reply per request, so any environment that speaks
+//! (docs/contracts.md) on stdin → stdout, one reply per request, so any environment that speaks
 //! gym_pusht's observation format (the real gym_pusht included) can drive it.
 //!
 //! Malformed requests get `{"error": "..."}` and the server keeps serving; end of input

@@ -1,4 +1,4 @@
-//! The benchmark's metrics, one definition everywhere (DESIGN.md):
+//! The benchmark's metrics, one definition everywhere (docs/contracts.md):
 //! success rate; mean steps and mean pushes over successful episodes; mean steps over all
 //! episodes; mean final coverage over all episodes. Means over no episodes are `None`
 //! (JSON `null`), never a made-up number.

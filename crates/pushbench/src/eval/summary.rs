@@ -34,7 +34,7 @@ pub struct RunConfig {
     pub jobs: usize,
 }
 
-/// The summary object (the first keys are DESIGN.md's contract).
+/// The summary object (its first keys are the contract's, docs/contracts.md).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     /// Episodes run.
