@@ -4,7 +4,6 @@
 //! image's top as the planar look's y axis runs.
 
 use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
-use serde::Serialize;
 
 /// Camera centre in the table frame, m (in front of the arena's near edge, above the table).
 pub const EYE_M: [f64; 3] = [0.0, -0.62, 0.82];
@@ -41,24 +40,8 @@ pub struct Camera {
 }
 
 /// The camera's JSON form for the task spec: intrinsics (px) and the 4 × 4 row-major
-/// `world_from_camera` (table frame, m).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct CameraSpec {
-    /// Image width, px.
-    pub width: usize,
-    /// Image height, px.
-    pub height: usize,
-    /// Focal length x, px.
-    pub fx: f64,
-    /// Focal length y, px.
-    pub fy: f64,
-    /// Principal point x, px.
-    pub cx: f64,
-    /// Principal point y, px.
-    pub cy: f64,
-    /// Camera → table transform, row-major 4 × 4, metres.
-    pub world_from_camera: [[f64; 4]; 4],
-}
+/// `world_from_camera` (table frame, m); the spec's own type.
+pub use pushbench_sim::spec::CameraSpec;
 
 impl Camera {
     /// The scene's camera at `width` × `height` px: the calibrated one of the spec, which

@@ -138,7 +138,12 @@ pub struct ArmEnv {
     failure: Option<Failure>,
     last_action: Option<Point>,
     cameras: Vec<Camera>,
+    gap_mm: f64,
 }
+
+/// The stick–block gap beyond which it is not computed exactly, mm (the push counter's
+/// release threshold is 3 mm).
+pub const GAP_CAP_MM: f64 = 10.0;
 
 impl ArmEnv {
     /// Builds the environment (reset it before use).
@@ -171,6 +176,7 @@ impl ArmEnv {
             failure: None,
             last_action: None,
             cameras: Vec::new(),
+            gap_mm: GAP_CAP_MM,
         };
         env.reset(Some(0))?;
         Ok(env)
@@ -226,6 +232,7 @@ impl ArmEnv {
         self.failure = None;
         self.last_action = None;
         self.coverage = self.compute_coverage();
+        self.gap_mm = self.world.stick_block_gap_mm(GAP_CAP_MM);
         self.update_failure();
         Ok((self.obs(), self.info()))
     }
@@ -277,8 +284,8 @@ impl ArmEnv {
         self.steps += 1;
         self.last_action = Some(action);
         self.coverage = self.compute_coverage();
-        let gap = self.world.stick_block_gap_mm(10.0);
-        self.pushes.update(gap);
+        self.gap_mm = self.world.stick_block_gap_mm(GAP_CAP_MM);
+        self.pushes.update(self.gap_mm);
         self.update_failure();
         let task = self.config.planar.task;
         let success = task.is_success(self.coverage);
@@ -351,6 +358,12 @@ impl ArmEnv {
         self.pushes.pushes()
     }
 
+    /// The 3-D gap between the stick (tip disc and shaft) and the block after the last reset
+    /// or step, mm, capped at [`GAP_CAP_MM`] (≤ 0: touching).
+    pub fn gap_mm(&self) -> f64 {
+        self.gap_mm
+    }
+
     /// The failure of this episode, if any.
     pub fn failure(&self) -> Option<Failure> {
         self.failure
@@ -387,37 +400,31 @@ impl ArmEnv {
             .render(self.world.data(), &Camera::overview(size, size))
     }
 
-    /// The task specification JSON redacted to `visibility`, with the arms additions:
+    /// The task specification redacted to `visibility`, with the arms additions:
     /// `embodiment`, `block_height` (mm), `camera` (96 × 96 intrinsics and pose) and, under
     /// `full`, the 3-D block's mass (kg), moment about its centre of mass (kg·mm²), centre of
-    /// mass (px), stick–block `friction` and `table_friction`.
-    pub fn spec(&mut self, visibility: Visibility) -> Result<serde_json::Value, ArmError> {
-        let spec = TaskSpec::new(&self.config.planar, self.goal, visibility)?;
-        let mut v = serde_json::to_value(&spec).map_err(|e| ArmError::Invalid(e.to_string()))?;
-        let obj = v.as_object_mut().expect("a spec is an object");
-        obj.insert("embodiment".into(), self.config.robot.name().into());
-        obj.insert(
-            "block_height".into(),
-            (self.config.scene.block_height_m * MM_PER_M).into(),
-        );
+    /// mass (px), stick–block `friction`, `table_friction` and the physics `dt` (s).
+    pub fn task_spec(&mut self, visibility: Visibility) -> Result<TaskSpec, ArmError> {
+        let mut spec = TaskSpec::new(&self.config.planar, self.goal, visibility)?;
+        spec.embodiment = Some(self.config.robot.name().to_string());
+        spec.block_height = Some(self.config.scene.block_height_m * MM_PER_M);
         if visibility == Visibility::Full {
             let (mass, moment, cog) = self.world.block_mass_properties();
-            obj.insert("mass".into(), mass.into());
-            obj.insert("moment".into(), moment.into());
-            obj.insert("center_of_gravity".into(), serde_json::json!(cog));
-            obj.insert("friction".into(), self.config.scene.stick_friction.into());
-            obj.insert(
-                "table_friction".into(),
-                self.config.scene.table_friction.into(),
-            );
-            obj.insert("dt".into(), self.config.scene.timestep_s.into());
+            spec.mass = Some(mass);
+            spec.moment = Some(moment);
+            spec.center_of_gravity = Some(cog);
+            spec.friction = Some(self.config.scene.stick_friction);
+            spec.table_friction = Some(self.config.scene.table_friction);
+            spec.dt = Some(self.config.scene.timestep_s);
         }
-        let camera = self.camera(96).spec();
-        obj.insert(
-            "camera".into(),
-            serde_json::to_value(camera).map_err(|e| ArmError::Invalid(e.to_string()))?,
-        );
-        Ok(v)
+        spec.camera = Some(self.camera(96).spec());
+        Ok(spec)
+    }
+
+    /// The JSON form of [`ArmEnv::task_spec`].
+    pub fn spec(&mut self, visibility: Visibility) -> Result<serde_json::Value, ArmError> {
+        let spec = self.task_spec(visibility)?;
+        serde_json::to_value(&spec).map_err(|e| ArmError::Invalid(e.to_string()))
     }
 }
 

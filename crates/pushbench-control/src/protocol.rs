@@ -5,7 +5,8 @@
 //! sides cannot drift apart. One request per line, one reply per request:
 //!
 //! - `{"reset": {"task": "push-t" | "alphabet", "letter": "B", "visibility": "full",
-//!   "obs": "state" | "vision", "spec": {...}}}` → `{"ok": true}`
+//!   "obs": "state" | "vision", "embodiment": "planar" | "franka" | "ur5e", "spec": {...}}}`
+//!   → `{"ok": true}` (`embodiment` defaults to the spec's, else `planar`)
 //! - `{"obs": [ax, ay, bx, by, theta]}` or `{"pixels": "<base64 PNG>"}` → `{"action": [x, y]}`
 //! - anything malformed → `{"error": "what was wrong"}`
 
@@ -42,6 +43,10 @@ pub struct ResetRequest {
     /// `state` or `vision` (default: what the server was started with).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub obs: Option<String>,
+    /// Who pushes: `planar` (gym_pusht's world), `franka` or `ur5e` (an arm on a table in
+    /// 3-D); default: the spec's `embodiment`, else `planar`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub embodiment: Option<String>,
     /// The task specification; without it the server builds the named task's own.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub spec: Option<TaskSpec>,
@@ -152,6 +157,7 @@ pub fn reset_line(spec: &TaskSpec, obs: ObsKind) -> String {
         letter: spec.letter.clone(),
         visibility: Some(spec.visibility),
         obs: Some(obs.name().to_string()),
+        embodiment: spec.embodiment.clone(),
         spec: Some(spec.clone()),
     };
     json!({ "reset": req }).to_string()
@@ -243,9 +249,30 @@ mod tests {
                 letter: None,
                 visibility: None,
                 obs: None,
+                embodiment: None,
                 spec: None
             }))
         );
+    }
+
+    #[test]
+    fn an_arm_spec_names_its_embodiment_in_the_reset() {
+        let mut spec = TaskSpec::for_task(Task::Alphabet('B'), Visibility::Full).unwrap();
+        assert!(!reset_line(&spec, ObsKind::State).contains("embodiment"));
+        spec.embodiment = Some("franka".into());
+        spec.block_height = Some(25.0);
+        let line = reset_line(&spec, ObsKind::State);
+        let v: Value = serde_json::from_str(&line).unwrap();
+        assert_eq!(v["reset"]["embodiment"], "franka");
+        assert_eq!(v["reset"]["spec"]["embodiment"], "franka");
+        assert_eq!(v["reset"]["spec"]["block_height"], 25.0);
+        match parse_request(&line).unwrap() {
+            Request::Reset(r) => {
+                assert_eq!(r.embodiment.as_deref(), Some("franka"));
+                assert_eq!(r.spec, Some(spec));
+            }
+            other => panic!("{other:?}"),
+        }
     }
 
     #[test]

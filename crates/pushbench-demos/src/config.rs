@@ -1,5 +1,6 @@
 //! What a demonstration run is asked to do: a plain (clap-free) configuration.
 
+use pushbench_harness::Embodiment;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -145,6 +146,9 @@ pub struct DemosConfig {
     pub environment_state: bool,
     /// Step limit per episode; `None` uses the task's benchmark limit (300 / 720).
     pub max_steps: Option<u32>,
+    /// Who pushes: the planar disc (gym_pusht's world) or an arm in 3-D (frames from the
+    /// arm world's calibrated camera, `observation.state` the stick tip on the table).
+    pub embodiment: Embodiment,
     /// Video encoding (LeRobot formats).
     pub video: VideoSettings,
     /// Dataset name recorded in the metadata (e.g. `local/pusht_contact`).
@@ -166,6 +170,7 @@ impl std::fmt::Debug for DemosConfig {
             .field("keep", &self.keep)
             .field("environment_state", &self.environment_state)
             .field("max_steps", &self.max_steps)
+            .field("embodiment", &self.embodiment)
             .field("video", &self.video)
             .field("repo_id", &self.repo_id)
             .finish()
@@ -197,6 +202,7 @@ impl DemosConfig {
             keep: Keep::Successful,
             environment_state: false,
             max_steps: None,
+            embodiment: Embodiment::Planar,
             video: VideoSettings::default(),
             repo_id,
         }

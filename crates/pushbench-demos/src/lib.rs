@@ -55,6 +55,9 @@ pub enum DemosError {
     /// The simulator refused something.
     #[error("simulator: {0}")]
     Sim(#[from] pushbench_sim::SimError),
+    /// The world of an episode (planar or arm) could not be built or driven.
+    #[error("world: {0}")]
+    Harness(#[from] pushbench_harness::HarnessError),
     /// The controller failed on an episode.
     #[error("controller failed on {task} seed {seed}: {message}")]
     Controller {
@@ -288,7 +291,13 @@ fn run_into(
                     .par_iter()
                     .map(|&seed| {
                         let t0 = Instant::now();
-                        let rec = record_episode(task, seed, cfg.max_steps, &cfg.controller)?;
+                        let rec = record_episode(
+                            task,
+                            seed,
+                            cfg.max_steps,
+                            cfg.embodiment,
+                            &cfg.controller,
+                        )?;
                         let record_time = t0.elapsed();
                         let t1 = Instant::now();
                         let video = if lerobot && (keep_all || rec.success) {
@@ -358,6 +367,7 @@ fn run_into(
             "episodes_per_variant": cfg.episodes,
             "keep": match cfg.keep { Keep::All => "all", Keep::Successful => "successful" },
             "max_steps": cfg.max_steps,
+            "embodiment": cfg.embodiment.name(),
             "environment_state": cfg.environment_state,
             "format": cfg.format.name(),
             "video": {"codec": "h264", "encoder": "openh264", "qp": cfg.video.qp, "gop": cfg.video.gop, "pix_fmt": "yuv420p"},

@@ -5,9 +5,10 @@
 //! (`next.reward`, `next.done`, `next.success`), as in `lerobot/pusht`. The observation
 //! after the last action is not stored.
 
-use pushbench_harness::frames::camera_frame;
-use pushbench_harness::{EpisodeKey, EpisodeOptions, Failure, Moment, StepHook, run_episode};
-use pushbench_sim::env::{Env, Task};
+use pushbench_harness::{
+    Embodiment, EpisodeKey, EpisodeOptions, Failure, Moment, StepHook, World, run_episode,
+};
+use pushbench_sim::env::Task;
 
 use crate::DemosError;
 use crate::config::ControllerFactory;
@@ -106,13 +107,15 @@ impl EpisodeRecord {
     }
 }
 
-/// Runs the expert on `task` from the reset of `seed` through the harness's episode runner
-/// (so an episode ends where `pushbench eval`'s does: success, the step limit, or the block
-/// escaping the arena), recording every frame with a step hook.
+/// Runs the expert on `task` from the reset of `seed` in the world of `embodiment` through
+/// the harness's episode runner (so an episode ends where `pushbench eval`'s does: success,
+/// the step limit, or the block escaping the arena, tipping or leaving the table), recording
+/// every frame with a step hook.
 pub fn record_episode(
     task: Task,
     seed: u64,
     max_steps: Option<u32>,
+    embodiment: Embodiment,
     factory: &ControllerFactory,
 ) -> Result<EpisodeRecord, DemosError> {
     let ctrl_err = |message: String| DemosError::Controller {
@@ -123,6 +126,7 @@ pub fn record_episode(
     let mut controller = factory(task).map_err(|e| ctrl_err(e.to_string()))?;
     let opts = EpisodeOptions {
         max_steps,
+        embodiment,
         ..EpisodeOptions::state()
     };
     let cap = max_steps.unwrap_or_else(|| task.default_max_steps()) as usize;
@@ -167,7 +171,7 @@ struct Recorder {
 }
 
 impl StepHook for Recorder {
-    fn observe(&mut self, env: &mut Env, moment: &Moment<'_>) {
+    fn observe(&mut self, env: &mut World, moment: &Moment<'_>) {
         if self.error.is_some() {
             return;
         }
@@ -178,7 +182,7 @@ impl StepHook for Recorder {
             rec.successes.push(t.terminated);
             rec.dones.push(t.terminated || t.truncated);
         }
-        let frame = camera_frame(env, IMAGE_SIZE);
+        let frame = env.camera_frame(IMAGE_SIZE);
         if frame.data.len() != FRAME_BYTES {
             self.error = Some(DemosError::Internal(format!(
                 "renderer gave {} bytes for a {IMAGE_SIZE}×{IMAGE_SIZE} frame",

@@ -12,10 +12,11 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::Instant;
 
 use pushbench_control::{Action, ControlError, Controller, ObsKind, Observation};
-use pushbench_sim::env::{Env, EnvConfig, Info, Task};
-use pushbench_sim::spec::{TaskSpec, Visibility};
+use pushbench_sim::env::{EnvConfig, Task};
+use pushbench_sim::spec::Visibility;
 
-use crate::frames::render_frame;
+use crate::error::HarnessError;
+use crate::world::{Embodiment, World, WorldInfo};
 
 /// One episode to run: a task variant and a reset seed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -57,6 +58,8 @@ pub struct EpisodeOptions {
     pub random_goal: bool,
     /// Step limit override, steps (None: the task's own, 300 or 720).
     pub max_steps: Option<u32>,
+    /// Who pushes: the planar disc or an arm in 3-D.
+    pub embodiment: Embodiment,
 }
 
 impl EpisodeOptions {
@@ -69,6 +72,7 @@ impl EpisodeOptions {
             camera_size_px: 96,
             random_goal: false,
             max_steps: None,
+            embodiment: Embodiment::Planar,
         }
     }
 }
@@ -78,7 +82,7 @@ impl EpisodeOptions {
 pub enum Failure {
     /// The step limit was reached without success.
     Timeout,
-    /// The block left the arena (the episode ends there).
+    /// The block left the arena (the planar world; the episode ends there).
     Escaped,
     /// The controller returned an error from `reset` or `act`.
     Controller(String),
@@ -86,11 +90,13 @@ pub enum Failure {
     Panic(String),
     /// The controller's action was rejected by the simulator (non-finite or absurd).
     InvalidAction(String),
+    /// The arms world ended the episode: the block `tipped`, went `off_table` or `off_arena`.
+    World(&'static str),
 }
 
 impl Failure {
     /// The text form: `timeout`, `escaped`, `controller error: ...`, `controller panic: ...`,
-    /// `invalid action: ...`.
+    /// `invalid action: ...`, or the arms world's reason (`tipped`, `off_table`, `off_arena`).
     pub fn describe(&self) -> String {
         match self {
             Failure::Timeout => "timeout".into(),
@@ -98,6 +104,7 @@ impl Failure {
             Failure::Controller(e) => format!("controller error: {e}"),
             Failure::Panic(e) => format!("controller panic: {e}"),
             Failure::InvalidAction(e) => format!("invalid action: {e}"),
+            Failure::World(reason) => (*reason).into(),
         }
     }
 
@@ -107,7 +114,8 @@ impl Failure {
     }
 
     /// Whether the controller misbehaved (broke, or sent an action the world refuses), as
-    /// opposed to an episode that simply ended unsuccessfully (timeout, escape).
+    /// opposed to an episode that simply ended unsuccessfully (timeout, escape, a block the
+    /// arm tipped over or pushed off).
     pub fn is_controller_fault(&self) -> bool {
         self.controller_broke() || matches!(self, Failure::InvalidAction(_))
     }
@@ -164,7 +172,7 @@ pub struct Moment<'a> {
     /// The state observation the reset or step returned.
     pub obs: [f64; 5],
     /// The info the reset or step returned.
-    pub info: &'a Info,
+    pub info: &'a WorldInfo,
     /// None right after the reset; else the step that led here.
     pub transition: Option<Transition>,
 }
@@ -172,8 +180,8 @@ pub struct Moment<'a> {
 /// Sees the environment after the reset and after every step (video frames, dataset
 /// frames, perception measurements). The last call of an episode is its final state.
 pub trait StepHook {
-    /// Called with the environment in its current state and how it got there.
-    fn observe(&mut self, env: &mut Env, moment: &Moment<'_>);
+    /// Called with the world in its current state and how it got there.
+    fn observe(&mut self, world: &mut World, moment: &Moment<'_>);
 }
 
 /// The environment configuration of an episode.
@@ -186,19 +194,19 @@ pub fn env_config(key: &EpisodeKey, opts: &EpisodeOptions) -> EnvConfig {
     }
 }
 
-/// Runs one episode with `controller`. Environment construction errors (e.g. a letter that
-/// does not exist) are the caller's to catch before the run; everything the controller
-/// does wrong becomes a recorded [`Failure`].
+/// Runs one episode with `controller` in the world of `opts.embodiment`. Environment
+/// construction errors (e.g. a letter that does not exist) are the caller's to catch before
+/// the run; everything the controller does wrong becomes a recorded [`Failure`].
 pub fn run_episode(
     controller: &mut dyn Controller,
     key: EpisodeKey,
     opts: &EpisodeOptions,
     mut hook: Option<&mut dyn StepHook>,
-) -> Result<EpisodeResult, pushbench_sim::SimError> {
+) -> Result<EpisodeResult, HarnessError> {
     let start = Instant::now();
-    let mut env = Env::new(env_config(&key, opts))?;
-    let (first_obs, info) = env.reset(Some(key.seed));
-    let spec = TaskSpec::new(env.config(), env.goal(), opts.visibility)?;
+    let mut env = World::new(opts.embodiment, env_config(&key, opts))?;
+    let (first_obs, info) = env.reset(key.seed)?;
+    let spec = env.spec(opts.visibility)?;
     let mut result = EpisodeResult {
         key,
         success: false,
@@ -251,7 +259,7 @@ fn thread_cpu_ms() -> f64 {
 /// The observe → act → step loop; returns the failure, or None on success.
 fn drive(
     controller: &mut dyn Controller,
-    env: &mut Env,
+    env: &mut World,
     opts: &EpisodeOptions,
     result: &mut EpisodeResult,
     mut hook: Option<&mut dyn StepHook>,
@@ -262,7 +270,7 @@ fn drive(
     loop {
         let obs = match opts.obs {
             ObsKind::State => Observation::State(env.obs()),
-            ObsKind::Vision => Observation::Pixels(render_frame(env, opts.camera_size_px, false)),
+            ObsKind::Vision => Observation::Pixels(env.observation_frame(opts.camera_size_px)),
         };
         let t = Instant::now();
         let cpu = thread_cpu_ms();
@@ -284,17 +292,19 @@ fn drive(
                 transition: Some(Transition {
                     action,
                     reward: step.reward,
-                    terminated: step.terminated,
+                    terminated: step.info.is_success,
                     truncated: step.truncated,
                 }),
             };
             h.observe(env, &moment);
         }
-        if step.terminated {
+        if step.info.is_success {
             return None;
         }
-        if step.info.escaped {
-            return Some(Failure::Escaped);
+        match step.info.failure {
+            Some("escaped") => return Some(Failure::Escaped),
+            Some(reason) => return Some(Failure::World(reason)),
+            None => {}
         }
         if step.truncated {
             return Some(Failure::Timeout);
@@ -321,6 +331,7 @@ fn guarded<T>(f: impl FnOnce() -> Result<T, ControlError>) -> Result<T, Failure>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use pushbench_sim::spec::TaskSpec;
 
     struct Scripted(Vec<Result<Action, ControlError>>, bool);
 
@@ -355,7 +366,7 @@ mod tests {
     struct Log(Vec<(u32, Option<Transition>, [f64; 5])>);
 
     impl StepHook for Log {
-        fn observe(&mut self, env: &mut Env, moment: &Moment<'_>) {
+        fn observe(&mut self, env: &mut World, moment: &Moment<'_>) {
             assert_eq!(env.obs(), moment.obs);
             self.0.push((env.steps(), moment.transition, moment.obs));
         }
@@ -379,6 +390,33 @@ mod tests {
         assert_eq!(last.action, [100.0, 100.0]);
         assert!(last.truncated && !last.terminated);
         assert_eq!(log.0[3].2, r.final_state);
+    }
+
+    #[test]
+    fn an_arm_episode_runs_through_the_same_loop() {
+        // The Franka's tip is driven toward the target; the hook sees the reset and every
+        // step, the episode times out at the limit like a planar one.
+        let target = [256.0, 420.0];
+        let mut c = Scripted(vec![Ok(target); 5], false);
+        let mut log = Log::default();
+        let opts = EpisodeOptions {
+            embodiment: Embodiment::Franka,
+            ..opts()
+        };
+        let r = run_episode(&mut c, key(), &opts, Some(&mut log)).unwrap();
+        assert_eq!(
+            (r.success, r.steps, r.failure),
+            (false, 3, Some(Failure::Timeout))
+        );
+        let steps: Vec<u32> = log.0.iter().map(|m| m.0).collect();
+        assert_eq!(steps, vec![0, 1, 2, 3]);
+        let dist = |o: [f64; 5]| (o[0] - target[0]).hypot(o[1] - target[1]);
+        assert!(
+            dist(r.final_state) < dist(log.0[0].2) - 20.0,
+            "the tip did not approach the target: {:?} -> {:?}",
+            log.0[0].2,
+            r.final_state
+        );
     }
 
     #[test]

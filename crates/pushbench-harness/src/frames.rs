@@ -25,18 +25,22 @@ pub fn camera_frame(env: &mut Env, size: usize) -> &Rgb8Image {
 /// about its centre of gravity; this pre-compensates so the block ends at exactly `obs`'s
 /// pose. `seed` reproduces a randomized goal.
 pub fn place_state(env: &mut Env, obs: [f64; 5], seed: Option<u64>) -> Result<(), SimError> {
-    let cog = env.block().center_of_gravity;
+    env.reset_to_state(legacy_state(env.block().center_of_gravity, obs), seed)?;
+    Ok(())
+}
+
+/// The `reset_to_state` argument that ends at the observed `obs` for a block whose centre of
+/// gravity is `cog` (body frame, px): see [`place_state`].
+pub fn legacy_state(cog: [f64; 2], obs: [f64; 5]) -> [f64; 5] {
     let (s, c) = obs[4].sin_cos();
     let turned = [c * cog[0] - s * cog[1], s * cog[0] + c * cog[1]];
-    let state = [
+    [
         obs[0],
         obs[1],
         obs[2] - cog[0] + turned[0],
         obs[3] - cog[1] + turned[1],
         obs[4],
-    ];
-    env.reset_to_state(state, seed)?;
-    Ok(())
+    ]
 }
 
 #[cfg(test)]

@@ -8,7 +8,12 @@
 //! episodes through it; what each needs on top (GIF frames, dataset frames, perception
 //! measurements) it gets from a per-step [`episode::StepHook`].
 //!
-//! Module map: [`episode`] (the runner), [`frames`] (every camera frame the harness takes),
+//! Episodes run in a [`world::World`]: the planar world (gym_pusht's, the default) or an arms
+//! world (a Franka Panda or a UR5e pushing on a table in 3-D, `--embodiment`); one loop
+//! serves both.
+//!
+//! Module map: [`episode`] (the runner), [`world`] (the planar or an arms world behind one
+//! interface), [`frames`] (every planar camera frame the harness takes),
 //! [`perception`] (perception accuracy against ground truth, on episodes of a scripted
 //! pusher), [`error`] (what can go wrong before an episode starts).
 
@@ -18,8 +23,10 @@ pub mod episode;
 pub mod error;
 pub mod frames;
 pub mod perception;
+pub mod world;
 
 pub use episode::{
     EpisodeKey, EpisodeOptions, EpisodeResult, Failure, Moment, StepHook, Transition, run_episode,
 };
 pub use error::HarnessError;
+pub use world::{Embodiment, World, WorldInfo, WorldStep};

@@ -6,12 +6,14 @@
 //! (`python/pushbench`); everything that costs time runs here.
 //!
 //! - [`sim::Sim`]: one environment.
+//! - [`arms::ArmSim`]: one arms environment (Panda or UR5e, MuJoCo).
 //! - [`vector::VecSim`]: N environments stepped on Rust threads, GIL released.
 //! - [`control::NativeController`]: a controller behind `pushbench_control::Controller`.
 //! - [`render`]: the single function through which frames are drawn.
 
 use pyo3::prelude::*;
 
+pub mod arms;
 pub mod control;
 pub mod convert;
 pub mod errors;
@@ -26,6 +28,7 @@ fn _pushbench(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("RENDER_AVAILABLE", render::AVAILABLE)?;
     m.add("ACTION_LIMIT_PX", pushbench_sim::env::ACTION_LIMIT_PX)?;
     m.add_class::<sim::Sim>()?;
+    m.add_class::<arms::ArmSim>()?;
     m.add_class::<vector::VecSim>()?;
     m.add_class::<control::NativeController>()?;
     m.add_function(wrap_pyfunction!(control::controller_names, m)?)?;

@@ -107,6 +107,38 @@ pub struct TaskSpec {
     /// Physics substeps per control step (full).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub substeps: Option<u32>,
+    /// Who pushes, in an arms world: `franka` or `ur5e` (absent: the planar world).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub embodiment: Option<String>,
+    /// Height of the extruded block, mm (arms worlds).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub block_height: Option<f64>,
+    /// Block–table friction coefficient (arms worlds, full).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub table_friction: Option<f64>,
+    /// The calibrated camera of vision observations (arms worlds).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub camera: Option<CameraSpec>,
+}
+
+/// A calibrated pinhole camera (OpenCV axes: x right, y down, z forward): intrinsics in px
+/// and its pose `world_from_camera` in the arms worlds' table frame (metres, z up).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CameraSpec {
+    /// Image width, px.
+    pub width: usize,
+    /// Image height, px.
+    pub height: usize,
+    /// Focal length x, px.
+    pub fx: f64,
+    /// Focal length y, px.
+    pub fy: f64,
+    /// Principal point x, px.
+    pub cx: f64,
+    /// Principal point y, px.
+    pub cy: f64,
+    /// Camera → table transform, row-major 4 × 4, metres.
+    pub world_from_camera: [[f64; 4]; 4],
 }
 
 impl TaskSpec {
@@ -135,6 +167,10 @@ impl TaskSpec {
             pd_gains: None,
             dt: None,
             substeps: None,
+            embodiment: None,
+            block_height: None,
+            table_friction: None,
+            camera: None,
         };
         if visibility != Visibility::Blind {
             spec.shape = Some(ShapeSpec {

@@ -1,9 +1,10 @@
-//! Options several commands share: `--task`, `--letter` and `--state` (which world),
-//! `--obs` and `--visibility` (what a controller is given).
+//! Options several commands share: `--task`, `--letter`, `--state` and `--embodiment`
+//! (which world), `--obs` and `--visibility` (what a controller is given).
 
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use pushbench_control::ObsKind;
+use pushbench_harness::Embodiment;
 use pushbench_sim::env::{Env, EnvConfig, Task};
 use pushbench_sim::spec::Visibility;
 
@@ -55,6 +56,29 @@ impl VisibilityArg {
             VisibilityArg::Full => Visibility::Full,
             VisibilityArg::Shape => Visibility::Shape,
             VisibilityArg::Blind => Visibility::Blind,
+        }
+    }
+}
+
+/// `--embodiment`: who pushes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+pub enum EmbodimentArg {
+    /// The planar pusher disc (gym_pusht's world).
+    #[default]
+    Planar,
+    /// A Franka Panda with a stick on a table, in 3-D (MuJoCo; docs/arms.md).
+    Franka,
+    /// A UR5e with a stick on a table, in 3-D (MuJoCo; docs/arms.md).
+    Ur5e,
+}
+
+impl EmbodimentArg {
+    /// As the harness's embodiment.
+    pub fn embodiment(self) -> Embodiment {
+        match self {
+            EmbodimentArg::Planar => Embodiment::Planar,
+            EmbodimentArg::Franka => Embodiment::Franka,
+            EmbodimentArg::Ur5e => Embodiment::Ur5e,
         }
     }
 }

@@ -3,8 +3,8 @@
 use clap::{Parser, Subcommand};
 
 use crate::commands::{
-    bench, curriculum, demos, eval, perception, policy, render, report, results, rollout, soak,
-    spec,
+    arm, bench, curriculum, demos, eval, perception, policy, render, report, results, rollout,
+    soak, spec,
 };
 
 /// Push-T and Push-Alphabet: a faithful, fast gym_pusht world, procedural controllers and
@@ -51,6 +51,9 @@ pub enum Command {
     Policy(policy::PolicyArgs),
     /// Re-run every row of the README's results table and print it in the README's format.
     Results(results::ResultsArgs),
+    /// The arms' kinematics (`arm fk --robot franka --q ...`).
+    #[command(subcommand)]
+    Arm(arm::ArmCommand),
 }
 
 /// Runs one parsed command line.
@@ -71,5 +74,6 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::History(args) => curriculum::history(&args),
         Command::Policy(args) => policy::run(&args),
         Command::Results(args) => results::run(&args),
+        Command::Arm(cmd) => arm::run(&cmd),
     }
 }

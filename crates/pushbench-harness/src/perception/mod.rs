@@ -20,7 +20,7 @@ use std::time::Instant;
 use pushbench_control::perception::Perception;
 use pushbench_control::perception::template::ShapeTemplate;
 use pushbench_control::{ControlError, ObsKind};
-use pushbench_sim::env::{Env, Task};
+use pushbench_sim::env::Task;
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
 pub use self::scripted::{ScriptedController, ScriptedPusher, Xorshift};
@@ -30,7 +30,7 @@ pub use self::stats::{
 use self::stats::{Samples, mean_quality};
 use crate::episode::{EpisodeKey, EpisodeOptions, Moment, StepHook, run_episode};
 use crate::error::HarnessError;
-use crate::frames::render_frame;
+use crate::world::{Embodiment, World};
 
 /// What to measure.
 #[derive(Debug, Clone, PartialEq)]
@@ -180,17 +180,17 @@ struct Meter<'a> {
 impl Meter<'_> {
     /// Resets perception with the spec at the measured visibility (after the world's reset,
     /// when a randomized goal is known).
-    fn start(&mut self, env: &Env) -> Result<(), ControlError> {
+    fn start(&mut self, env: &World) -> Result<(), ControlError> {
         let spec = TaskSpec::new(env.config(), env.goal(), self.cfg.visibility)
             .map_err(|e| ControlError::Invalid(e.to_string()))?;
         self.perception.reset(&spec)
     }
 
     /// Measures one frame.
-    fn measure(&mut self, env: &mut Env) {
+    fn measure(&mut self, env: &mut World) {
         let (cfg, step) = (self.cfg, self.frame);
         self.frame += 1;
-        let frame = render_frame(env, cfg.size_px, false);
+        let frame = env.observation_frame(cfg.size_px);
         let truth_now = env.obs();
         if step > 0 {
             let tracker = self.perception.tracker();
@@ -238,7 +238,7 @@ impl Meter<'_> {
                 let (dp, da) = pose_error_under(self.truth, e.block_pose, truth, self.order);
                 let dpu = (e.state[0] - obs[0]).hypot(e.state[1] - obs[1]);
                 self.task.all.push(dp, da, dpu);
-                if env.surface_gap() < 1.0 {
+                if env.surface_gap_px() < 1.0 {
                     self.task.contact.push(dp, da, dpu);
                 }
             }
@@ -263,7 +263,7 @@ impl Meter<'_> {
 }
 
 impl StepHook for Meter<'_> {
-    fn observe(&mut self, env: &mut Env, moment: &Moment<'_>) {
+    fn observe(&mut self, env: &mut World, moment: &Moment<'_>) {
         if self.error.is_some() {
             return;
         }
@@ -311,6 +311,7 @@ pub fn accuracy_report(cfg: &AccuracyConfig) -> Result<AccuracyReport, HarnessEr
         camera_size_px: cfg.size_px,
         random_goal: cfg.random_goal,
         max_steps: Some(max_steps),
+        embodiment: Embodiment::Planar,
     };
     let mut rows = Vec::new();
     let mut totals = Totals::default();

@@ -8,8 +8,29 @@ PUSHT_ID = "pushbench/PushT-v0"
 ALPHABET_ID = "pushbench/PushAlphabet-v0"
 
 
+#: The arms environments' ids: (task, robot) → id.
+ARM_IDS = {
+    ("push-t", "franka"): "pushbench/PushT-Franka-v0",
+    ("push-t", "ur5e"): "pushbench/PushT-UR5e-v0",
+    ("alphabet", "franka"): "pushbench/PushAlphabet-Franka-v0",
+    ("alphabet", "ur5e"): "pushbench/PushAlphabet-UR5e-v0",
+}
+
+
 def register_envs() -> None:
-    """Registers ``pushbench/PushT-v0`` and ``pushbench/PushAlphabet-v0`` (idempotent)."""
+    """Registers ``pushbench/PushT-v0``, ``pushbench/PushAlphabet-v0`` and the arms
+    environments (:data:`ARM_IDS`) (idempotent)."""
+    for (task, robot), env_id in ARM_IDS.items():
+        if env_id not in gym.registry:
+            kwargs = {"robot": robot, "task": task, "obs_type": "state"}
+            if task == "alphabet":
+                kwargs["letter"] = "A"
+            gym.register(
+                id=env_id,
+                entry_point="pushbench.arms:PushArmEnv",
+                max_episode_steps=300 if task == "push-t" else 720,
+                kwargs=kwargs,
+            )
     if PUSHT_ID not in gym.registry:
         gym.register(
             id=PUSHT_ID,

@@ -10,7 +10,42 @@ use pushbench_sim::env::Env;
 use pushbench_sim::rng::NumpyRng;
 use serde_json::json;
 
-use crate::args::{TaskArgs, fixed_goal_env};
+use crate::args::{EmbodimentArg, TaskArgs, fixed_goal_env};
+
+/// Control steps timed in the planar world by default.
+pub const PLANAR_DEFAULT_STEPS: u64 = 200_000;
+/// Control steps (0.1 s each) timed in an arms world by default: 300 simulated seconds.
+pub const ARM_DEFAULT_STEPS: u64 = 3_000;
+/// 96 × 96 frames timed in an arms world.
+const ARM_FRAMES: u64 = 500;
+
+/// `pushbench bench --embodiment franka|ur5e`: `{"embodiment", "realtime_factor",
+/// "cpu_realtime_factor", "frame_ms", "frame_cpu_ms", "steps"}` (docs/arms.md).
+fn bench_arm(args: &BenchArgs, robot: pushbench_arms::Robot) -> anyhow::Result<()> {
+    let steps = args.steps.unwrap_or(ARM_DEFAULT_STEPS);
+    anyhow::ensure!(steps > 0, "--steps must be positive");
+    let frames = if args.pixels > 0 { ARM_FRAMES } else { 0 };
+    let b = pushbench_arms::bench::run(robot, args.task.task()?, steps, frames)?;
+    if args.json {
+        println!("{}", serde_json::to_string(&b)?);
+    } else {
+        println!(
+            "pushbench bench ({}, one thread, random targets, state observations)",
+            b.embodiment
+        );
+        println!(
+            "  simulated s per wall s: {:>8.1} (per CPU s of the thread: {:.1}; {} steps)",
+            b.realtime_factor, b.cpu_realtime_factor, b.steps
+        );
+        if frames > 0 {
+            println!(
+                "  96x96 frame:            {:>8.2} ms (CPU {:.2} ms; {frames} frames)",
+                b.frame_ms, b.frame_cpu_ms
+            );
+        }
+    }
+    Ok(())
+}
 
 /// Arguments of `pushbench bench`.
 #[derive(Debug, Args)]
@@ -18,18 +53,24 @@ pub struct BenchArgs {
     /// The world.
     #[command(flatten)]
     pub task: TaskArgs,
-    /// Control steps to time per observation kind.
-    #[arg(long, default_value_t = 200_000)]
-    pub steps: u64,
+    /// Control steps to time per observation kind [default: 200000 planar, 3000 (300
+    /// simulated s) with an arm].
+    #[arg(long)]
+    pub steps: Option<u64>,
     /// Steps per episode before a reset (gym_pusht's limit).
     #[arg(long, default_value_t = 300)]
     pub episode_steps: u64,
-    /// Pixel observation size, px (0 skips the pixel benchmark).
+    /// Pixel observation size, px (0 skips the pixel benchmark; an arm times 96 × 96 frames
+    /// unless it is 0).
     #[arg(long, default_value_t = 96)]
     pub pixels: usize,
     /// Print one JSON object instead of text.
     #[arg(long)]
     pub json: bool,
+    /// Who pushes: with an arm, times simulated seconds per wall second (state observations)
+    /// and the 96 × 96 frame instead (`--steps` control steps of 0.1 s).
+    #[arg(long, value_enum, default_value = "planar")]
+    pub embodiment: EmbodimentArg,
 }
 
 /// Times `steps` random-action steps; `pixels` > 0 also renders a frame of that size each step.
@@ -58,10 +99,14 @@ fn time_steps(env: &mut Env, steps: u64, episode_steps: u64, pixels: usize) -> a
 
 /// Runs the benchmark and prints steps/s.
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
-    let mut env = fixed_goal_env(&args.task, args.steps, args.episode_steps)?;
+    if let Some(robot) = args.embodiment.embodiment().robot() {
+        return bench_arm(args, robot);
+    }
+    let steps = args.steps.unwrap_or(PLANAR_DEFAULT_STEPS);
+    let mut env = fixed_goal_env(&args.task, steps, args.episode_steps)?;
     let task = env.config().task;
-    let state_rate = time_steps(&mut env, args.steps, args.episode_steps, 0)?;
-    let pixel_steps = (args.steps / 10).max(1);
+    let state_rate = time_steps(&mut env, steps, args.episode_steps, 0)?;
+    let pixel_steps = (steps / 10).max(1);
     let pixel_rate = if args.pixels > 0 {
         Some(time_steps(
             &mut env,
@@ -83,10 +128,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             "pushbench bench ({}, one thread, random actions)",
             task.kind_name()
         );
-        println!(
-            "  state observations:  {state_rate:>10.0} control steps/s ({} steps)",
-            args.steps
-        );
+        println!("  state observations:  {state_rate:>10.0} control steps/s ({steps} steps)");
         if let Some(r) = pixel_rate {
             println!(
                 "  {0}x{0} pixels:        {r:>10.0} control steps/s ({pixel_steps} steps)",

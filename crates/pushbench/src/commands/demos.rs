@@ -11,6 +11,7 @@ use pushbench_control::registry;
 use pushbench_demos::{DemosConfig, Format, Keep, TaskKind, registry_factory, run_demos};
 use pushbench_sim::env::Task;
 
+use crate::args::EmbodimentArg;
 use crate::eval::selection::{SeedRange, parse_letters};
 
 /// Arguments of `pushbench demos`.
@@ -52,6 +53,10 @@ pub struct DemosArgs {
     /// Step limit per episode (default: the task's, 300 or 720).
     #[arg(long)]
     pub max_steps: Option<u32>,
+    /// Who pushes: the planar disc (gym_pusht's world), or a Franka Panda or UR5e with a
+    /// stick on a table in 3-D (frames from its calibrated camera; docs/arms.md).
+    #[arg(long, value_enum, default_value = "planar")]
+    pub embodiment: EmbodimentArg,
 }
 
 /// Writes the dataset and prints a one-line report.
@@ -91,6 +96,7 @@ pub fn run(args: &DemosArgs) -> anyhow::Result<()> {
     };
     cfg.environment_state = args.env_state;
     cfg.max_steps = args.max_steps;
+    cfg.embodiment = args.embodiment.embodiment();
     let bar = if std::io::stdout().is_terminal() {
         let b = ProgressBar::new(0);
         b.set_style(

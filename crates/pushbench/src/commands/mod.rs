@@ -2,6 +2,7 @@
 //! its options, calls the library ([`crate::eval`], `pushbench_harness`, `pushbench_demos`,
 //! the simulator) and prints its result.
 
+pub mod arm;
 pub mod bench;
 pub mod curriculum;
 pub mod demos;

@@ -1,18 +1,23 @@
 //! `pushbench policy`: serves a built-in controller over the JSON-lines policy protocol
 //! (DESIGN.md) on stdin → stdout, one reply per request, so any environment that speaks
-//! gym_pusht's observation format (the real gym_pusht included) can drive it.
+//! gym_pusht's observation format (the real gym_pusht included) can drive it. A reset may
+//! name an arm (`"embodiment": "franka" | "ur5e"`): without a spec the server then builds
+//! that arms world's spec, so an external driver of an arm (e.g. the Python `PushArmEnv`)
+//! gets the controller served for it.
 //!
 //! Malformed requests get `{"error": "..."}` and the server keeps serving; end of input
 //! exits 0. Blank lines are not requests and get no reply.
 
+use std::collections::HashMap;
 use std::io::{BufRead, Write};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use clap::Args;
 use pushbench_control::protocol::{self, Reply, Request, ResetRequest};
 use pushbench_control::{Controller, ObsKind, Observation, registry};
-use pushbench_sim::env::Task;
-use pushbench_sim::spec::TaskSpec;
+use pushbench_harness::{Embodiment, World};
+use pushbench_sim::env::{EnvConfig, Task};
+use pushbench_sim::spec::{TaskSpec, Visibility};
 
 use crate::args::{ObsArg, VisibilityArg};
 
@@ -38,6 +43,9 @@ struct Server {
     obs: ObsKind,
     controller: Option<Box<dyn Controller>>,
     ready: bool,
+    /// Specs built for resets that carried none, by embodiment, task and visibility (an
+    /// arms world takes a while to build).
+    specs: HashMap<(Embodiment, Task, Visibility), TaskSpec>,
 }
 
 impl Server {
@@ -56,12 +64,25 @@ impl Server {
             Some(o) => ObsKind::parse(o).map_err(|e| e.to_string())?,
             None => self.default_obs,
         };
+        let spec_embodiment = r.spec.as_ref().and_then(|s| s.embodiment.as_deref());
+        let embodiment = match r.embodiment.as_deref().or(spec_embodiment) {
+            Some(name) => Embodiment::parse(name).map_err(|e| e.to_string())?,
+            None => Embodiment::Planar,
+        };
         let spec = match &r.spec {
-            Some(s) => s.clone(),
+            Some(s) => {
+                let named = s.embodiment.as_deref().unwrap_or("planar");
+                if Embodiment::parse(named).ok() != Some(embodiment) {
+                    return Err(format!(
+                        "the reset names embodiment {embodiment} but its spec {named:?}"
+                    ));
+                }
+                s.clone()
+            }
             None => {
                 let task = task_of(r)?;
-                TaskSpec::for_task(task, r.visibility.unwrap_or(self.default_visibility))
-                    .map_err(|e| e.to_string())?
+                let visibility = r.visibility.unwrap_or(self.default_visibility);
+                self.built_spec(embodiment, task, visibility)?
             }
         };
         if self.controller.is_none() || obs != self.obs {
@@ -81,6 +102,28 @@ impl Server {
                 Err("the controller panicked in reset".into())
             }
         }
+    }
+
+    /// The benchmark spec (fixed goal, the task's step limit) of `task` in the world of
+    /// `embodiment`.
+    fn built_spec(
+        &mut self,
+        embodiment: Embodiment,
+        task: Task,
+        visibility: Visibility,
+    ) -> Result<TaskSpec, String> {
+        if let Some(s) = self.specs.get(&(embodiment, task, visibility)) {
+            return Ok(s.clone());
+        }
+        let spec = match embodiment {
+            Embodiment::Planar => TaskSpec::for_task(task, visibility).map_err(|e| e.to_string()),
+            _ => World::new(embodiment, EnvConfig::benchmark(task))
+                .and_then(|mut w| w.spec(visibility))
+                .map_err(|e| e.to_string()),
+        }?;
+        self.specs
+            .insert((embodiment, task, visibility), spec.clone());
+        Ok(spec)
     }
 
     fn act(&mut self, obs: Observation, kind: ObsKind) -> Reply {
@@ -144,6 +187,7 @@ pub fn run(args: &PolicyArgs) -> anyhow::Result<()> {
         obs: args.obs.kind(),
         controller: None,
         ready: false,
+        specs: HashMap::new(),
     };
     let stdin = std::io::stdin();
     let stdout = std::io::stdout();

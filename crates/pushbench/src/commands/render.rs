@@ -1,14 +1,16 @@
 //! `pushbench render`: the frame a camera of this world sees after a seeded reset and some
 //! actions, or at a given state (gym_pusht's look; 96 px is its pixel observation, 680 its
-//! `render()`), written as PNG. `pushbench figure letters` draws the letters contact sheet.
+//! `render()`; with `--embodiment franka|ur5e` the arm's calibrated camera, or `--overview`),
+//! written as PNG. `pushbench figure letters` draws the letters contact sheet.
 
 use std::path::PathBuf;
 
 use anyhow::bail;
 use clap::{Args, Subcommand};
-use pushbench_sim::env::{Env, EnvConfig};
+use pushbench_harness::World;
+use pushbench_sim::env::EnvConfig;
 
-use crate::args::{TaskArgs, parse_state};
+use crate::args::{EmbodimentArg, TaskArgs, parse_state};
 use crate::commands::rollout::read_actions;
 use crate::figures::letters::letters_sheet;
 use crate::output::png::write_image;
@@ -40,6 +42,13 @@ pub struct RenderArgs {
     /// Draw the goal from the seed (randomized-goal mode).
     #[arg(long)]
     pub random_goal: bool,
+    /// Who pushes: the planar disc, or a Franka Panda / UR5e in 3-D (the calibrated camera's
+    /// frame; `--overview` for the camera that shows the whole arm).
+    #[arg(long, value_enum, default_value = "planar")]
+    pub embodiment: EmbodimentArg,
+    /// With an arm: the overview camera (figures) instead of the observation camera.
+    #[arg(long)]
+    pub overview: bool,
 }
 
 /// Renders one frame to a PNG.
@@ -53,26 +62,36 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         Some(path) => read_actions(path)?,
         None => Vec::new(),
     };
-    let mut env = Env::new(EnvConfig {
+    if args.overview && args.embodiment == EmbodimentArg::Planar {
+        bail!("--overview only applies to an arm (--embodiment franka|ur5e)");
+    }
+    let config = EnvConfig {
         task,
         random_goal: args.random_goal,
         max_steps: None,
-    })?;
+    };
+    let mut world = World::new(args.embodiment.embodiment(), config)?;
     match state {
         Some(s) => {
-            env.reset_to_state(s, args.seed)?;
+            world.reset_to_state(s, args.seed)?;
         }
         None => {
-            env.reset(args.seed);
+            world.reset(args.seed.unwrap_or(0))?;
         }
     }
     for a in actions {
-        if env.step(a)?.terminated {
+        if world.step(a)?.terminated() {
             break;
         }
     }
-    let marker = args.marker.unwrap_or(args.size == 680);
-    write_image(&args.out, &env.render(args.size, marker))
+    let img = if let World::Planar(env) = &mut world {
+        env.render(args.size, args.marker.unwrap_or(args.size == 680))
+    } else if args.overview {
+        world.figure_frame(args.size)
+    } else {
+        world.observation_frame(args.size)
+    };
+    write_image(&args.out, &img)
 }
 
 /// `pushbench figure ...`.

@@ -1,15 +1,18 @@
 //! `pushbench rollout`: replays actions from a seeded reset (or a given state) and prints one
 //! JSON line per step, gym_pusht's observation, reward and flags plus coverage and pushes.
+//! `--embodiment franka|ur5e` replays them on an arm (lines gain `"failure"`: `tipped`,
+//! `off_table`, `off_arena` or null).
 
 use std::io::{BufWriter, Read, Write};
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
 use clap::Args;
-use pushbench_sim::env::{Env, EnvConfig, Info, validate_action};
+use pushbench_harness::{Embodiment, World, WorldInfo};
+use pushbench_sim::env::{EnvConfig, validate_action};
 use serde_json::json;
 
-use crate::args::{TaskArgs, parse_state};
+use crate::args::{EmbodimentArg, TaskArgs, parse_state};
 
 /// Arguments of `pushbench rollout`.
 #[derive(Debug, Args)]
@@ -32,6 +35,10 @@ pub struct RolloutArgs {
     /// Draw the goal from the seed (randomized-goal mode).
     #[arg(long)]
     pub random_goal: bool,
+    /// Who pushes: the planar disc (gym_pusht's world), or a Franka Panda or UR5e with a
+    /// stick on a table in 3-D (MuJoCo; docs/arms.md).
+    #[arg(long, value_enum, default_value = "planar")]
+    pub embodiment: EmbodimentArg,
 }
 
 /// Reads and validates a JSON array of `[x, y]` actions, all of it before anything runs.
@@ -57,16 +64,20 @@ pub fn read_actions(path: &PathBuf) -> anyhow::Result<Vec<[f64; 2]>> {
     Ok(actions)
 }
 
-fn line(step: u32, obs: &[f64; 5], info: &Info, success: bool) -> serde_json::Value {
-    json!({
+fn line(step: u32, obs: &[f64; 5], info: &WorldInfo, embodiment: Embodiment) -> serde_json::Value {
+    let mut l = json!({
         "step": step,
         "obs": obs,
         "coverage": info.coverage,
-        "success": success,
+        "success": info.is_success,
         "pushes": info.pushes,
         "n_contacts": info.n_contacts,
-        "escaped": info.escaped,
-    })
+        "escaped": info.failure == Some("escaped"),
+    });
+    if embodiment != Embodiment::Planar {
+        l["failure"] = json!(info.failure);
+    }
+    l
 }
 
 /// Runs the rollout and prints the JSON lines.
@@ -77,26 +88,31 @@ pub fn run(args: &RolloutArgs) -> anyhow::Result<()> {
     if args.max_steps == Some(0) {
         bail!("--max-steps must be at least 1");
     }
-    let mut env = Env::new(EnvConfig {
-        task,
-        random_goal: args.random_goal,
-        max_steps: args.max_steps,
-    })?;
-    let (obs, info) = match state {
-        Some(s) => env.reset_to_state(s, args.seed)?,
-        None => env.reset(args.seed),
+    let embodiment = args.embodiment.embodiment();
+    let mut env = World::new(
+        embodiment,
+        EnvConfig {
+            task,
+            random_goal: args.random_goal,
+            max_steps: args.max_steps,
+        },
+    )?;
+    let (obs, info) = match (state, args.seed) {
+        (Some(s), seed) => env.reset_to_state(s, seed)?,
+        (None, Some(seed)) => env.reset(seed)?,
+        (None, None) => bail!("--seed or --state is needed"),
     };
     let out = std::io::stdout();
     let mut out = BufWriter::new(out.lock());
-    writeln!(out, "{}", line(0, &obs, &info, false))?;
+    writeln!(out, "{}", line(0, &obs, &info, embodiment))?;
     for (i, &a) in actions.iter().enumerate() {
         let step = env.step(a)?;
-        let mut l = line(i as u32 + 1, &step.obs, &step.info, step.terminated);
+        let mut l = line(i as u32 + 1, &step.obs, &step.info, embodiment);
         l["reward"] = json!(step.reward);
-        l["terminated"] = json!(step.terminated);
+        l["terminated"] = json!(step.terminated());
         l["truncated"] = json!(step.truncated);
         writeln!(out, "{l}")?;
-        if step.terminated || step.truncated {
+        if step.terminated() || step.truncated {
             break;
         }
     }

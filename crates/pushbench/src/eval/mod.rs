@@ -21,13 +21,13 @@ use std::time::Duration;
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use pushbench_control::registry;
-use pushbench_harness::EpisodeOptions;
-use pushbench_sim::env::{Env, EnvConfig, Task};
+use pushbench_harness::{EpisodeOptions, World};
+use pushbench_sim::env::{EnvConfig, Task};
 
 use self::pool::{RunPlan, VideoMode, VideoPlan};
 use self::selection::SeedRange;
 use self::summary::{RunConfig, Summary};
-use crate::args::{ObsArg, VisibilityArg};
+use crate::args::{EmbodimentArg, ObsArg, VisibilityArg};
 use crate::figures;
 use crate::output::gif::DEFAULT_VIDEO_SIZE_PX;
 
@@ -74,6 +74,10 @@ pub struct RunArgs {
     /// Print only the summary JSON object.
     #[arg(long)]
     pub json: bool,
+    /// Who pushes: the planar disc (gym_pusht's world), or a Franka Panda or UR5e with a
+    /// stick on a table in 3-D (MuJoCo; docs/arms.md).
+    #[arg(long, value_enum, default_value = "planar")]
+    pub embodiment: EmbodimentArg,
 }
 
 /// What [`evaluate`] runs: the task side of a run.
@@ -128,7 +132,7 @@ pub fn evaluate(sel: &Selection, args: &RunArgs) -> anyhow::Result<Evaluation> {
         Some(ls) => ls.iter().map(|&c| Task::Alphabet(c)).collect(),
     };
     for &task in &tasks {
-        Env::new(EnvConfig::benchmark(task))
+        World::new(args.embodiment.embodiment(), EnvConfig::benchmark(task))
             .with_context(|| format!("building the {} world", task_name(task)))?;
     }
     if args.video != VideoMode::None && args.out.is_none() {
@@ -167,6 +171,7 @@ pub fn evaluate(sel: &Selection, args: &RunArgs) -> anyhow::Result<Evaluation> {
         camera_size_px: args.camera_size as usize,
         random_goal: args.random_goal,
         max_steps: args.max_steps,
+        embodiment: args.embodiment.embodiment(),
     };
     let plan = RunPlan {
         keys,
@@ -202,7 +207,8 @@ pub fn evaluate(sel: &Selection, args: &RunArgs) -> anyhow::Result<Evaluation> {
             .unwrap_or(first_task(sel).default_max_steps()),
         jobs,
     };
-    let summary = Summary::build(config, &outcome.results, outcome.wall_s);
+    let mut summary = Summary::build(config, &outcome.results, outcome.wall_s);
+    summary.embodiment = opts.embodiment.name().to_string();
     let mut written = Vec::new();
     let mut warnings = outcome.warnings;
     if let Some(dir) = &args.out {
@@ -291,6 +297,7 @@ pub fn write_figures(
             &chosen,
             c.random_goal,
             figures::tiles::TILE_PX,
+            summary.embodiment(),
         )
         .context("drawing tiles.png")?;
         written.push(path);

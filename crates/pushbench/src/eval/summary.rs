@@ -75,6 +75,20 @@ pub struct Summary {
     /// (a vision controller calibrates its camera and finds the goal there), ms.
     #[serde(default)]
     pub act_cpu_ms_p99_after_first: Option<f64>,
+    /// Who pushed: `planar`, `franka` or `ur5e` (`planar` for summaries written before).
+    #[serde(default = "planar")]
+    pub embodiment: String,
+}
+
+fn planar() -> String {
+    "planar".into()
+}
+
+impl Summary {
+    /// The run's embodiment (an unknown name reads as the planar world).
+    pub fn embodiment(&self) -> pushbench_harness::Embodiment {
+        pushbench_harness::Embodiment::parse(&self.embodiment).unwrap_or_default()
+    }
 }
 
 /// The ground-truth stats of an episode result.
@@ -139,6 +153,7 @@ impl Summary {
             act_cpu_ms_p50: percentile(&mut act_cpu, 0.50),
             act_cpu_ms_p99: percentile(&mut act_cpu, 0.99),
             act_cpu_ms_p99_after_first: percentile(&mut act_cpu_later, 0.99),
+            embodiment: planar(),
         }
     }
 

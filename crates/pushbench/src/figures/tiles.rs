@@ -1,13 +1,14 @@
 //! The tile sheet of final states (the paper's Push A–Z figure): each tile is the renderer's
 //! frame of an episode's final state (goal green, block grey, pusher blue) under a header
-//! with the letter, seed and final coverage; failures get a red frame.
+//! with the letter, seed and final coverage; failures get a red frame. With an arm
+//! (`--embodiment franka|ur5e`) a tile is the arm world's calibrated camera at that state.
 
 use std::path::Path;
 
-use pushbench_sim::env::{Env, EnvConfig, Task};
+use pushbench_sim::env::{EnvConfig, Task};
 use pushbench_sim::render::Rgb8Image;
 
-use pushbench_harness::frames::{place_state, render_frame};
+use pushbench_harness::{Embodiment, World};
 
 use super::{FONT, drawn, ensure_fonts};
 use crate::output::png::write_png;
@@ -74,6 +75,7 @@ pub fn draw(
     tiles: &[Tile],
     random_goal: bool,
     tile_px: usize,
+    embodiment: Embodiment,
 ) -> anyhow::Result<()> {
     ensure_fonts()?;
     let n = tiles.len().max(1);
@@ -94,15 +96,18 @@ pub fn draw(
     for (i, t) in tiles.iter().enumerate() {
         let (x, y) = (GAP_PX + (i % cols) * cell_w, TITLE_PX + (i / cols) * cell_h);
         let task = t.letter.map_or(Task::PushT, Task::Alphabet);
-        let mut env = Env::new(EnvConfig {
-            task,
-            random_goal,
-            max_steps: None,
-        })?;
+        let mut env = World::new(
+            embodiment,
+            EnvConfig {
+                task,
+                random_goal,
+                max_steps: None,
+            },
+        )?;
         // A state the world refuses (e.g. a block flung far outside) gets a grey tile
         // rather than no figure at all.
-        let frame = match place_state(&mut env, t.state, Some(t.seed)) {
-            Ok(()) => render_frame(&mut env, tile_px, false),
+        let frame = match env.place(t.state, t.seed) {
+            Ok(()) => env.tile_frame(tile_px),
             Err(_) => Rgb8Image {
                 width: tile_px,
                 height: tile_px,

@@ -15,9 +15,7 @@ use std::sync::OnceLock;
 
 use ::gif::{DisposalMethod, Encoder, Frame, Repeat};
 use anyhow::Context;
-use pushbench_harness::frames::render_frame;
-use pushbench_harness::{Moment, StepHook};
-use pushbench_sim::env::Env;
+use pushbench_harness::{Moment, StepHook, World};
 use pushbench_sim::render::Rgb8Image;
 
 use super::bitmap_font::{GLYPH_H_PX, draw_text, text_width_px};
@@ -145,11 +143,11 @@ impl GifRecorder {
     }
 
     /// Adds one frame: the current state with its overlay.
-    pub fn push(&mut self, env: &mut Env) {
+    pub fn push(&mut self, env: &mut World) {
         if self.error.is_some() {
             return;
         }
-        let mut img = render_frame(env, self.size_px, true);
+        let mut img = env.figure_frame(self.size_px);
         if img.width != self.size_px
             || img.height != self.size_px
             || img.data.len() != self.size_px * self.size_px * 3
@@ -251,7 +249,7 @@ impl GifRecorder {
 }
 
 impl StepHook for GifRecorder {
-    fn observe(&mut self, env: &mut Env, _moment: &Moment<'_>) {
+    fn observe(&mut self, env: &mut World, _moment: &Moment<'_>) {
         self.push(env);
     }
 }
@@ -300,6 +298,7 @@ fn changed_box(a: &[u8], b: &[u8], w: usize) -> Option<(usize, usize, usize, usi
 #[cfg(test)]
 mod tests {
     use super::*;
+    use pushbench_harness::Embodiment;
     use pushbench_sim::env::{EnvConfig, Task};
 
     #[test]
@@ -328,8 +327,8 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("pushbench-video-test-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let (tmp, out) = (dir.join("a.tmp"), dir.join("a.gif"));
-        let mut env = Env::new(EnvConfig::benchmark(Task::PushT)).unwrap();
-        env.reset(Some(0));
+        let mut env = World::new(Embodiment::Planar, EnvConfig::benchmark(Task::PushT)).unwrap();
+        env.reset(0).unwrap();
         let mut rec = GifRecorder::create(&tmp, 64, "T seed 0").unwrap();
         rec.push(&mut env);
         for _ in 0..3 {
