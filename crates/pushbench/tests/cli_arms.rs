@@ -50,34 +50,34 @@ fn reset_obs(embodiment: &str, seed: u64) -> Vec<f64> {
         .collect()
 }
 
+/// `eval` of the hold controller on A and O, seed 0, 4 steps.
+const HOLD_A_O: [&str; 11] = [
+    "eval",
+    "--task",
+    "alphabet",
+    "--letters",
+    "A,O",
+    "--controller",
+    "hold",
+    "--seeds",
+    "0..0",
+    "--max-steps",
+    "4",
+];
+
+/// [`HOLD_A_O`] in the world of `embodiment`, plus `extra`.
+fn hold_a_o<'a>(embodiment: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    [&HOLD_A_O[..], &["--embodiment", embodiment], extra].concat()
+}
+
 #[test]
 fn arm_eval_writes_every_output() {
     let dir = scratch("arm-eval");
     for robot in ["franka", "ur5e"] {
         let out = dir.join(robot);
         let outs = out.display().to_string();
-        let args = [
-            "eval",
-            "--embodiment",
-            robot,
-            "--task",
-            "alphabet",
-            "--letters",
-            "A,O",
-            "--controller",
-            "hold",
-            "--seeds",
-            "0..0",
-            "--max-steps",
-            "4",
-            "--out",
-            &outs,
-            "--video",
-            "all",
-            "--video-size",
-            "96",
-        ];
-        let table = ok(&args);
+        let video = ["--out", &outs, "--video", "all", "--video-size", "96"];
+        let table = ok(&hold_a_o(robot, &video));
         assert!(
             table.contains("| A ") && table.contains("| O ") && table.contains("wrote"),
             "{table}"
@@ -109,27 +109,16 @@ fn arm_eval_writes_every_output() {
         let tiles = out.join("tiles.png");
         assert!(png_size(&tiles).0 >= 640);
         // The JSON form of the same run agrees and names the arm.
-        let j = summary(&args[..args.len() - 6]);
+        let j = summary(&hold_a_o(robot, &[]));
         assert_eq!(deterministic(&j)["mean_coverage"], s["mean_coverage"]);
         assert_eq!(j["embodiment"], robot);
     }
     // An arm's tiles are its own camera's frames, not the planar look.
     let planar = dir.join("planar");
-    ok(&[
-        "eval",
-        "--task",
-        "alphabet",
-        "--letters",
-        "A,O",
-        "--controller",
-        "hold",
-        "--seeds",
-        "0..0",
-        "--max-steps",
-        "4",
-        "--out",
-        &planar.display().to_string(),
-    ]);
+    ok(&hold_a_o(
+        "planar",
+        &["--out", &planar.display().to_string()],
+    ));
     let (p, f) = (
         image::open(planar.join("tiles.png")).unwrap().to_rgb8(),
         image::open(dir.join("franka/tiles.png")).unwrap().to_rgb8(),

@@ -21,7 +21,7 @@ use std::time::Duration;
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use pushbench_control::registry;
-use pushbench_harness::{EpisodeOptions, World};
+use pushbench_harness::{Embodiment, EpisodeOptions, World};
 use pushbench_sim::env::{EnvConfig, Task};
 
 use self::pool::{RunPlan, VideoMode, VideoPlan};
@@ -283,7 +283,12 @@ pub fn write_figures(
         } else {
             "failures first"
         };
-        let title = format!("{what}, {}: final states", c.controller);
+        let arm = match summary.embodiment() {
+            Embodiment::Planar => String::new(),
+            Embodiment::Franka => " (Franka Panda)".to_string(),
+            Embodiment::Ur5e => " (UR5e)".to_string(),
+        };
+        let title = format!("{what}{arm}, {}: final states", c.controller);
         let subtitle = format!(
             "{} of {} episodes ({rule}); goal green, block grey, pusher blue; red frame = failure",
             chosen.len(),
