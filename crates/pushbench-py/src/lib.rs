@@ -8,12 +8,14 @@
 //! Depends on `pushbench-sim` and `pushbench-control` (and PyO3/numpy).
 //!
 //! - [`sim::Sim`]: one environment.
+//! - [`arms::ArmSim`]: one arms environment (Panda or UR5e, MuJoCo).
 //! - [`vector::VecSim`]: N environments stepped on Rust threads, GIL released.
 //! - [`control::NativeController`]: a controller behind `pushbench_control::Controller`.
 //! - [`render`]: the single function through which frames are drawn.
 
 use pyo3::prelude::*;
 
+pub mod arms;
 pub mod control;
 pub mod convert;
 pub mod errors;
@@ -28,6 +30,7 @@ fn _pushbench(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("RENDER_AVAILABLE", render::AVAILABLE)?;
     m.add("ACTION_LIMIT_PX", pushbench_sim::env::ACTION_LIMIT_PX)?;
     m.add_class::<sim::Sim>()?;
+    m.add_class::<arms::ArmSim>()?;
     m.add_class::<vector::VecSim>()?;
     m.add_class::<control::NativeController>()?;
     m.add_function(wrap_pyfunction!(control::controller_names, m)?)?;
