@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
 # Installs what pushbench needs on a fresh Debian machine. Idempotent.
-# - Chipmunk2D (gym_pusht's physics engine, Debian's libchipmunk-dev 7.0.3), with apt-get.
+# - Chipmunk2D 7.0.3 (gym_pusht's physics engine): Debian's source package `chipmunk` (the
+#   upstream release plus Debian's build patches, the same code as `libchipmunk-dev`), unpacked
+#   into third_party/chipmunk (git-ignored) with `apt-get source`; crates/pushbench-sim's build.rs
+#   compiles it with -O2 -DNDEBUG and links it statically (Debian's binary package is a debug
+#   build whose sanity checks cost ~12% of a step). deb-src is enabled for this if it is not.
 # - MuJoCo (the arms world, crates/pushbench-arms): libmujoco.so from the PyPI wheel `mujoco`
 #   of exactly the version the locked mujoco-rs crate is built for (its version's `+mj-X.Y.Z`),
 #   unpacked into third_party/mujoco/lib (git-ignored). .cargo/config.toml points mujoco-rs
@@ -8,11 +12,53 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-if [ ! -e /usr/lib/x86_64-linux-gnu/libchipmunk.a ] && [ ! -e /usr/include/chipmunk/chipmunk.h ]; then
-  SUDO=""
-  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
-  $SUDO apt-get update -qq
-  $SUDO apt-get install -y -qq libchipmunk-dev
+SUDO=""
+[ "$(id -u)" -ne 0 ] && SUDO="sudo"
+
+CHIPMUNK_VERSION="7.0.3"
+CHIPMUNK_DIR="third_party/chipmunk"
+# The version chipmunk.h declares, as X.Y.Z (empty if there is no header).
+chipmunk_version() {
+  sed -n 's/^#define CP_VERSION_\(MAJOR\|MINOR\|RELEASE\) \([0-9]*\)$/\2/p' \
+    "$1/include/chipmunk/chipmunk.h" 2>/dev/null | paste -sd.
+}
+if [ "$(chipmunk_version "$CHIPMUNK_DIR")" != "$CHIPMUNK_VERSION" ]; then
+  if ! command -v dpkg-source >/dev/null; then
+    $SUDO apt-get update -qq
+    $SUDO apt-get install -y -qq dpkg-dev
+  fi
+  SRC_LIST=/etc/apt/sources.list.d/pushbench-deb-src.sources
+  if ! apt-get source --print-uris -qq chipmunk >/dev/null 2>&1; then
+    # Enable the source archive of the suite the machine already uses.
+    SUITE="$(. /etc/os-release && echo "$VERSION_CODENAME")"
+    printf '%s\n' "Types: deb-src" "URIs: http://deb.debian.org/debian" "Suites: $SUITE" \
+      "Components: main" "Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg" \
+      | $SUDO tee "$SRC_LIST" >/dev/null
+    $SUDO apt-get update -qq
+  fi
+  SRC_TMP="$(mktemp -d)"
+  trap 'rm -rf "$SRC_TMP"' EXIT
+  (
+    cd "$SRC_TMP"
+    # Download into a scratch folder, then unpack with Debian's patches applied.
+    apt-get source -qq --download-only "chipmunk"
+    dsc=(chipmunk_"$CHIPMUNK_VERSION"-*.dsc)
+    if [ ! -e "${dsc[0]}" ]; then
+      echo "install-deps: the chipmunk source package is not version $CHIPMUNK_VERSION:" >&2
+      ls "$SRC_TMP" >&2
+      exit 1
+    fi
+    dpkg-source -x "${dsc[0]}" src >/dev/null
+  )
+  if [ "$(chipmunk_version "$SRC_TMP/src")" != "$CHIPMUNK_VERSION" ]; then
+    echo "install-deps: the unpacked Chipmunk is not $CHIPMUNK_VERSION" >&2
+    exit 1
+  fi
+  mkdir -p third_party
+  rm -rf "$CHIPMUNK_DIR"
+  mv "$SRC_TMP/src" "$CHIPMUNK_DIR"
+  rm -rf "$SRC_TMP"
+  trap - EXIT
 fi
 
 MUJOCO_VERSION="$(grep -A1 '^name = "mujoco-rs"$' Cargo.lock | sed -n 's/^version = ".*+mj-\(.*\)"$/\1/p')"

@@ -1,28 +1,106 @@
-//! Links Debian's Chipmunk 7.0.3 (`libchipmunk-dev`): gym_pusht's physics engine.
+//! Builds Chipmunk2D 7.0.3, gym_pusht's physics engine, from Debian's source package and links it
+//! statically.
 //!
-//! The static archive is the default so the `pushbench` binary needs no shared library at run time.
-//! It is not built with -fPIC, so shared libraries (the Python extension) enable the
-//! `dynamic-chipmunk` feature and link `libchipmunk.so` instead.
+//! `scripts/install-deps.sh` unpacks the source (`apt-get source chipmunk`, Debian's patches
+//! applied) into `third_party/chipmunk` (git-ignored); `CHIPMUNK_SRC_DIR` points elsewhere. Every
+//! `src/*.c` is compiled as Chipmunk's CMake build does (`-std=gnu99`), with Debian's
+//! floating-point-relevant flags (`-O2`, no `-ffast-math`, no `-march`: SSE2 double arithmetic
+//! without fused multiply-adds, so results are bit-identical to Debian's `libchipmunk`) plus
+//! `-DNDEBUG`, which drops the debug build's per-body sanity checks and soft assertions (Debian's
+//! binary package is built without it). The objects are position-independent, so the same static
+//! archive serves the `pushbench` binary and the Python extension.
+//!
+//! Without the source, the build falls back to Debian's `libchipmunk.so` (`libchipmunk-dev`, the
+//! debug build, about 12% slower a step) with a warning, or fails with how to get either.
+
+use std::path::{Path, PathBuf};
+
+/// The Chipmunk release the gym_pusht fixtures match (pymunk 6's bundled engine).
+const VERSION: &str = "7.0.3";
 
 fn main() {
     println!("cargo:rerun-if-changed=build.rs");
+    println!("cargo:rerun-if-env-changed=CHIPMUNK_SRC_DIR");
     println!("cargo:rerun-if-env-changed=CHIPMUNK_LIB_DIR");
-    let dir = std::env::var("CHIPMUNK_LIB_DIR")
-        .unwrap_or_else(|_| "/usr/lib/x86_64-linux-gnu".to_string());
-    let archive = std::path::Path::new(&dir).join("libchipmunk.a");
-    let shared = std::path::Path::new(&dir).join("libchipmunk.so");
-    if !archive.exists() && !shared.exists() {
+    let manifest = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("set by cargo"));
+    let src_dir = std::env::var_os("CHIPMUNK_SRC_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| manifest.join("../../third_party/chipmunk"));
+    let header = src_dir.join("include/chipmunk/chipmunk.h");
+    println!("cargo:rerun-if-changed={}", header.display());
+    if header.exists() {
+        build_from_source(&src_dir, &header);
+    } else {
+        link_system_library(&src_dir);
+    }
+}
+
+/// Compiles `src_dir/src/*.c` into a static `libchipmunk.a` and links it.
+fn build_from_source(src_dir: &Path, header: &Path) {
+    let declared = declared_version(header);
+    if declared != VERSION {
         panic!(
-            "Chipmunk2D not found in {dir}: install it with `apt-get install libchipmunk-dev` \
-             (or set CHIPMUNK_LIB_DIR)"
+            "{} declares Chipmunk {declared}, not {VERSION}: rerun scripts/install-deps.sh",
+            header.display()
         );
     }
-    println!("cargo:rustc-link-search=native={dir}");
-    if std::env::var_os("CARGO_FEATURE_DYNAMIC_CHIPMUNK").is_some() || !archive.exists() {
-        println!("cargo:rustc-link-lib=dylib=chipmunk");
-    } else {
-        println!("cargo:rustc-link-lib=static=chipmunk");
-        println!("cargo:rustc-link-lib=dylib=m");
-        println!("cargo:rustc-link-lib=dylib=pthread");
+    let mut sources: Vec<PathBuf> = std::fs::read_dir(src_dir.join("src"))
+        .unwrap_or_else(|e| panic!("cannot list {}/src: {e}", src_dir.display()))
+        .map(|entry| entry.expect("a directory entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "c"))
+        .collect();
+    sources.sort();
+    for s in &sources {
+        println!("cargo:rerun-if-changed={}", s.display());
     }
+    let mut build = cc::Build::new();
+    build
+        .files(&sources)
+        .include(src_dir.join("include"))
+        .std("gnu99")
+        .opt_level(2)
+        .debug(false)
+        .pic(true)
+        .define("NDEBUG", None)
+        .warnings(false);
+    build.compile("chipmunk");
+    println!("cargo:rustc-link-lib=dylib=m");
+    println!("cargo:rustc-link-lib=dylib=pthread");
+}
+
+/// `CP_VERSION_MAJOR.MINOR.RELEASE` as `chipmunk.h` defines them.
+fn declared_version(header: &Path) -> String {
+    let text = std::fs::read_to_string(header)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", header.display()));
+    ["MAJOR", "MINOR", "RELEASE"]
+        .iter()
+        .map(|part| {
+            let key = format!("#define CP_VERSION_{part} ");
+            text.lines()
+                .find_map(|l| l.strip_prefix(&key))
+                .map(|v| v.trim().to_string())
+                .unwrap_or_else(|| "?".to_string())
+        })
+        .collect::<Vec<_>>()
+        .join(".")
+}
+
+/// Links Debian's shared `libchipmunk` (a debug build) when the source is missing.
+fn link_system_library(src_dir: &Path) {
+    let dir = std::env::var("CHIPMUNK_LIB_DIR")
+        .unwrap_or_else(|_| "/usr/lib/x86_64-linux-gnu".to_string());
+    if !Path::new(&dir).join("libchipmunk.so").exists() {
+        panic!(
+            "Chipmunk2D {VERSION} source not found in {}: run scripts/install-deps.sh \
+             (or set CHIPMUNK_SRC_DIR, or install libchipmunk-dev / set CHIPMUNK_LIB_DIR)",
+            src_dir.display()
+        );
+    }
+    println!(
+        "cargo:warning=Chipmunk source not found in {}: linking Debian's debug-build \
+         libchipmunk.so from {dir} (slower; run scripts/install-deps.sh)",
+        src_dir.display()
+    );
+    println!("cargo:rustc-link-search=native={dir}");
+    println!("cargo:rustc-link-lib=dylib=chipmunk");
 }

@@ -18,7 +18,8 @@ use pushbench_planar::coverage::{overlap_area, pieces_area};
 pub use crate::task::{DEFAULT_GOAL, Task};
 pub use pushbench_planar::constants::{ARENA, WALL_INNER};
 /// Largest accepted |action coordinate|, px: far beyond the arena, small enough that
-/// Chipmunk never sees a non-finite velocity (its debug build aborts on one).
+/// Chipmunk never sees a non-finite velocity (its `-DNDEBUG` build does not check, and one
+/// would turn the whole state to NaN).
 pub const ACTION_LIMIT_PX: f64 = 1.0e6;
 /// Margin kept between a randomized goal's outline and the walls' inner faces, px: room for
 /// the pusher (diameter 30 px) to get behind the block.

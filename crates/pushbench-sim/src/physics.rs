@@ -128,7 +128,8 @@ impl PhysicsWorld {
     /// One control step toward `target` (px): for each substep the PD velocity of the pusher
     /// model, then `cpSpaceStep(dt)`. Resets the contact-point counter first.
     ///
-    /// The caller validates `target` (finite, bounded): Chipmunk's debug build aborts on NaN.
+    /// The caller validates `target` (finite, bounded): Chipmunk, built with `-DNDEBUG`, does not
+    /// check, and a non-finite target makes the whole state non-finite.
     pub fn step(&mut self, target: Point) {
         self.space.reset_contact_points();
         for _ in 0..self.pusher.substeps() {

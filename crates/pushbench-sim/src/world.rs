@@ -58,7 +58,8 @@ impl World {
 
     /// One control step toward `target` (px): [`PhysicsWorld::step`] (the 10 PD substeps).
     ///
-    /// The caller validates `target` (finite, bounded): Chipmunk's debug build aborts on NaN.
+    /// The caller validates `target` (finite, bounded): Chipmunk, built with `-DNDEBUG`, does not
+    /// check, and a non-finite target makes the whole state non-finite.
     pub fn step(&mut self, target: Point) {
         self.physics.step(target);
     }

@@ -1,5 +1,5 @@
-//! Raw declarations of the Chipmunk 7.0.3 C API that pushbench uses (Debian's `libchipmunk-dev`,
-//! built with `cpFloat = double`). Layouts follow `/usr/include/chipmunk/*.h`.
+//! Raw declarations of the Chipmunk 7.0.3 C API that pushbench uses (built from Debian's source
+//! package by build.rs, `cpFloat = double`). Layouts follow `include/chipmunk/*.h`.
 
 #![allow(non_camel_case_types, non_snake_case, dead_code)]
 

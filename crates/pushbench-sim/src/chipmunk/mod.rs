@@ -98,8 +98,9 @@ fn a(p: ffi::cpVect) -> [f64; 2] {
     [p.x, p.y]
 }
 
-/// Creates a space while Debian's debug build prints its one-time banner, with stdout
-/// pointed at /dev/null so the banner never reaches pushbench's JSON output.
+/// Creates a space with stdout pointed at /dev/null the first time, so the one-time banner of
+/// a debug build of Chipmunk (Debian's `libchipmunk.so`, which build.rs links when the source
+/// is missing) never reaches pushbench's JSON output. The `-DNDEBUG` build prints none.
 fn new_space_quietly() -> *mut ffi::cpSpace {
     let mut space = std::ptr::null_mut();
     BANNER.call_once(|| {
