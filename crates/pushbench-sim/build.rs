@@ -62,6 +62,10 @@ fn build_from_source(src_dir: &Path, header: &Path) {
         .debug(false)
         .pic(true)
         .define("NDEBUG", None)
+        // Calls inside Chipmunk bind locally, so small functions (cpBodyGetType, cpvlength…)
+        // are inlined despite -fPIC; only code generation changes, not the arithmetic.
+        .flag("-fvisibility=hidden")
+        .flag("-fno-semantic-interposition")
         .warnings(false);
     build.compile("chipmunk");
     println!("cargo:rustc-link-lib=dylib=m");

@@ -8,7 +8,7 @@ use crate::SimError;
 use crate::block::{self, BlockGeometry};
 use crate::chipmunk::DebugDrawCall;
 use crate::geometry::{Point, transform_point};
-use crate::pushes::{PushCounter, surface_gap};
+use crate::pushes::{PushCounter, bounding_radius, surface_gap, trigger_gap};
 use crate::render::{DrawOp, Layers, Renderer, Rgb8Image, light_color};
 use crate::rng::NumpyRng;
 use crate::world::World;
@@ -103,6 +103,8 @@ pub struct Env {
     coverage_pose: Option<[u64; 3]>,
     escaped: bool,
     n_contacts: u64,
+    /// The block's [`bounding_radius`] about its body origin, px.
+    block_radius_px: f64,
     renderer: Renderer,
 }
 
@@ -126,6 +128,7 @@ impl Env {
             coverage_pose: None,
             escaped: false,
             n_contacts: 0,
+            block_radius_px: bounding_radius(&block.exterior),
             renderer: Renderer::new(),
         };
         env.set_goal(DEFAULT_GOAL);
@@ -257,7 +260,15 @@ impl Env {
         self.last_action = Some(action);
         self.n_contacts = self.world.contact_points().div_ceil(1000);
         self.refresh_coverage();
-        self.pushes.update(self.surface_gap());
+        let [bx, by, _] = self.world.block_pose();
+        let a = self.world.agent_position();
+        let gap = trigger_gap(
+            ((a[0] - bx).powi(2) + (a[1] - by).powi(2)).sqrt(),
+            self.block_radius_px,
+            PUSHER_RADIUS_PX,
+            || self.surface_gap(),
+        );
+        self.pushes.update(gap);
         self.update_escape();
         let task = self.config.task;
         let terminated = task.is_success(self.coverage);

@@ -14,6 +14,40 @@ pub const EXIT_GAP_PX: f64 = 3.0;
 /// Consecutive control steps above [`EXIT_GAP_PX`] that end a contact.
 pub const EXIT_STEPS: u32 = 2;
 
+/// Margin beyond [`EXIT_GAP_PX`] inside which [`trigger_gap`] always computes the exact gap,
+/// px: far more than the bound's rounding error.
+pub const FAR_MARGIN_PX: f64 = 1.0;
+
+/// The gap [`PushCounter::update`] needs, without the exact distance when the disc is far.
+///
+/// `center_dist_px` is the distance from the disc's centre to the body origin and
+/// `bounding_radius_px` the largest distance of a block vertex from that origin. Every point
+/// of the block lies within the bounding circle, so `center_dist_px − bounding_radius_px −
+/// radius_px` is a lower bound of the gap; when it exceeds `EXIT_GAP_PX + FAR_MARGIN_PX` it is
+/// returned as it is (the trigger sees the same thing as with the exact gap: above both
+/// thresholds), otherwise `exact()` is.
+pub fn trigger_gap(
+    center_dist_px: f64,
+    bounding_radius_px: f64,
+    radius_px: f64,
+    exact: impl FnOnce() -> f64,
+) -> f64 {
+    let bound = center_dist_px - bounding_radius_px - radius_px;
+    if bound > EXIT_GAP_PX + FAR_MARGIN_PX {
+        bound
+    } else {
+        exact()
+    }
+}
+
+/// The largest distance of a vertex of `exterior` from the origin, px.
+pub fn bounding_radius(exterior: &[Point]) -> f64 {
+    exterior
+        .iter()
+        .map(|v| v[0].hypot(v[1]))
+        .fold(0.0, f64::max)
+}
+
 /// Hysteresis state of the push counter.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct PushCounter {
@@ -91,6 +125,44 @@ mod tests {
         // contact 2 starts at 0.0.
         assert_eq!(c.pushes(), 2);
         assert!(c.in_contact());
+    }
+
+    #[test]
+    fn the_far_bound_drives_the_trigger_exactly_as_the_exact_gap() {
+        use crate::rng::NumpyRng;
+        // Push-T's block, and a square with a hole.
+        let tee = crate::block::tee();
+        let hole = vec![vec![[-5.0, -5.0], [5.0, -5.0], [5.0, 5.0], [-5.0, 5.0]]];
+        let square = vec![[-40.0, -40.0], [40.0, -40.0], [40.0, 40.0], [-40.0, 40.0]];
+        let shapes: [(&[Point], &[Vec<Point>]); 2] =
+            [(&tee.exterior, &tee.holes), (&square, &hole)];
+        let mut rng = NumpyRng::from_seed(7);
+        for (exterior, holes) in shapes {
+            let r = bounding_radius(exterior);
+            assert!(exterior.iter().all(|v| v[0].hypot(v[1]) <= r));
+            let (mut fast, mut exact) = (PushCounter::default(), PushCounter::default());
+            let mut far = 0;
+            let mut p = [0.0, 0.0];
+            for _ in 0..20_000 {
+                // A random walk that wanders in and out of contact, with jumps.
+                if rng.uniform(0.0, 1.0) < 0.05 {
+                    p = [rng.uniform(-300.0, 300.0), rng.uniform(-300.0, 300.0)];
+                } else {
+                    p[0] += rng.uniform(-6.0, 6.0);
+                    p[1] += rng.uniform(-6.0, 6.0);
+                }
+                let truth = surface_gap(exterior, holes, p, 15.0);
+                let g = trigger_gap(p[0].hypot(p[1]), r, 15.0, || truth);
+                if g != truth {
+                    far += 1;
+                    assert!(g > EXIT_GAP_PX && g <= truth, "bound {g} vs gap {truth}");
+                }
+                assert_eq!(fast.update(g), exact.update(truth));
+                assert_eq!(fast, exact);
+            }
+            assert!(exact.pushes() > 20, "the walk must touch the block often");
+            assert!(far > 1000, "the walk must also be far often");
+        }
     }
 
     #[test]
