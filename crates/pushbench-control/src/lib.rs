@@ -13,12 +13,14 @@
 //! - [`perception`], [`vision`]: pose estimation from RGB frames, and the wrapper that feeds it
 //!   to a state controller.
 //! - [`mpc`]: receding-horizon MPC over push primitives (Push-Alphabet and Push-T).
+//! - [`model`]: model knowledge the controllers share (block shape, ...).
 //! - [`pusher`]: the pusher drive a controller assumes (the spec's, or gym_pusht's).
 
 pub mod contact;
 pub mod controller;
 pub mod dubins;
 pub mod external;
+pub mod model;
 pub mod mpc;
 pub mod perception;
 pub mod protocol;

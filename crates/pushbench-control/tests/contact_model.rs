@@ -2,9 +2,9 @@
 //! digital twin (a private Chipmunk world) agree with each other and with gym_pusht's world,
 //! and identification recovers the withheld mass distribution.
 
-use pushbench_control::contact::identify::{Identifier, IdentifyConfig, Sample};
 use pushbench_control::contact::model::{ModelState, QuasiStaticModel};
-use pushbench_control::contact::shape::BlockShape;
+use pushbench_control::model::identify::{IdentifyConfig, ReplayFit, Sample};
+use pushbench_control::model::shape::BlockShape;
 use pushbench_planar::geometry::{add, rotate, scale, sub, to_world};
 use pushbench_planar::push_model::{Inertia, push_arc};
 use pushbench_planar::pusher::{PusherModel, PusherState};
@@ -46,7 +46,7 @@ fn push_top_face(x_px: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
     };
     // The twin: a physics world built from the model's own parts (mass 1).
     let parts = WorldParts::in_arena(
-        m.shape.piece_vertices.clone(),
+        m.shape.pieces.clone(),
         1.0,
         m.params.inertia_ratio_px2,
         m.params.cog,
@@ -120,7 +120,7 @@ fn identification_recovers_cog_and_inertia() {
         inertia_ratio_px2: shape.uniform_inertia_ratio_px2,
     };
     let truth = model(TRUE);
-    let mut id = Identifier::new(prior, [-60.0, 0.0, 60.0, 120.0], IdentifyConfig::default());
+    let mut id = ReplayFit::new(prior, [-60.0, 0.0, 60.0, 120.0], IdentifyConfig::default());
     // Pushes on the top face at several offsets, observed in the true model.
     for (i, x) in [-40.0, -20.0, 10.0, 35.0, 45.0, -30.0]
         .into_iter()

@@ -3,9 +3,9 @@
 
 use pushbench_control::dubins::adapter::approach::ApproachPlanner;
 use pushbench_control::dubins::adapter::contacts::contact_sites;
+use pushbench_control::dubins::adapter::frame::ComFrameShape;
 use pushbench_control::dubins::adapter::goal::GoalSet;
 use pushbench_control::dubins::adapter::identify::{Probe, fit_gain};
-use pushbench_control::dubins::adapter::shape::BlockShape;
 use pushbench_control::dubins::{by_name, direct, refined};
 use pushbench_control::{ControlError, Controller, Observation};
 use pushbench_planar::geometry::{integrate_body_twist, norm_hypot, sub, to_body};
@@ -113,7 +113,7 @@ fn corners_of_a_square() {
     s.center_of_gravity = Some([0.0, 0.0]);
     // No moment in the spec: c comes from uniform pressure over the polygon.
     s.moment = None;
-    let shape = BlockShape::from_spec(&s).unwrap();
+    let shape = ComFrameShape::from_spec(&s).unwrap();
     let sites = contact_sites(&shape, 15.0, 4f64.to_radians());
     assert_eq!(sites.len(), 4);
     for site in &sites {
@@ -132,7 +132,7 @@ fn approach_routes_keep_clear_of_the_letter() {
     let mut checked = 0;
     for letter in ['C', 'E', 'K', 'W'] {
         let s = spec(letter, Visibility::Full);
-        let shape = BlockShape::from_spec(&s).unwrap();
+        let shape = ComFrameShape::from_spec(&s).unwrap();
         let pose = [256.0, 256.0, 0.7];
         let sites = contact_sites(&shape, 15.0, 4f64.to_radians());
         // Start on the far side of the letter from every site in turn.
@@ -167,7 +167,7 @@ fn approach_routes_keep_clear_of_the_letter() {
                         prev[0] + t * (w[0] - prev[0]),
                         prev[1] + t * (w[1] - prev[1]),
                     ];
-                    let d = shape.signed_distance(to_body(pose, q));
+                    let d = shape.geometry.signed_distance_hypot(to_body(pose, q));
                     assert!(
                         d > 15.0 + 1.0,
                         "{letter}: pusher would touch the letter (gap {:.2})",
@@ -207,7 +207,7 @@ fn pusher_model_matches_the_world_and_inverts() {
 #[test]
 fn identification_recovers_a_cone_gain() {
     let s = spec('L', Visibility::Full);
-    let shape = BlockShape::from_spec(&s).unwrap();
+    let shape = ComFrameShape::from_spec(&s).unwrap();
     let site = contact_sites(&shape, 15.0, 4f64.to_radians())[1];
     let flat = site.flat(shape.limit_surface, 0.0, 1.0).unwrap();
     // Synthetic probes whose motion corresponds to a force at g times the commanded angle.
@@ -236,7 +236,7 @@ fn identification_recovers_a_cone_gain() {
 fn symmetric_letters_get_a_second_goal() {
     let goal = [256.0, 256.0, std::f64::consts::FRAC_PI_4];
     for (letter, n) in [('I', 2), ('N', 2), ('O', 2), ('L', 1), ('R', 1)] {
-        let shape = BlockShape::from_spec(&spec(letter, Visibility::Full)).unwrap();
+        let shape = ComFrameShape::from_spec(&spec(letter, Visibility::Full)).unwrap();
         let g = GoalSet::new(&shape, goal);
         assert_eq!(g.poses.len(), n, "{letter}");
         for p in &g.poses {

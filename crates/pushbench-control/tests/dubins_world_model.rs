@@ -2,7 +2,7 @@
 //! moves it along the limit-surface twist `A·w` of the force through the corner.
 
 use pushbench_control::dubins::adapter::contacts::contact_sites;
-use pushbench_control::dubins::adapter::shape::BlockShape;
+use pushbench_control::dubins::adapter::frame::ComFrameShape;
 use pushbench_planar::geometry::{body_twist_between, to_world};
 use pushbench_sim::env::{Env, EnvConfig, Task};
 use pushbench_sim::spec::{TaskSpec, Visibility};
@@ -12,7 +12,7 @@ fn corner_push_follows_limit_surface() {
     for letter in ['L', 'E', 'T', 'A'] {
         let task = Task::Alphabet(letter);
         let spec = TaskSpec::for_task(task, Visibility::Full).unwrap();
-        let shape = BlockShape::from_spec(&spec).unwrap();
+        let shape = ComFrameShape::from_spec(&spec).unwrap();
         let sites = contact_sites(&shape, 15.0, 5f64.to_radians());
         assert!(!sites.is_empty(), "{letter}: no sites");
         let ls = shape.limit_surface;
@@ -67,7 +67,7 @@ fn step_model_predicts_the_world() {
     for letter in ['L', 'B', 'W'] {
         let task = Task::Alphabet(letter);
         let spec = TaskSpec::for_task(task, Visibility::Full).unwrap();
-        let shape = BlockShape::from_spec(&spec).unwrap();
+        let shape = ComFrameShape::from_spec(&spec).unwrap();
         let pm = pushbench_control::pusher::from_spec(&spec, 15.0);
         let model = StepModel {
             shape: &shape,

@@ -1,6 +1,7 @@
 //! Tests of the `mpc` controller: solved episodes, determinism, visibility levels, bad input,
 //! and the model against the twin.
 
+use pushbench_control::model::shape::BlockShape;
 use pushbench_control::mpc::body::Block;
 use pushbench_control::mpc::candidates;
 use pushbench_control::mpc::contacts::ContactSet;
@@ -20,6 +21,12 @@ struct Run {
     steps: u32,
     actions: Vec<[f64; 2]>,
     ctrl: MpcController,
+}
+
+/// The shared shape of a task's block, from its spec.
+fn shape_of(task: Task) -> BlockShape {
+    let spec = TaskSpec::for_task(task, Visibility::Shape).unwrap();
+    BlockShape::from_spec(spec.shape.as_ref().unwrap()).unwrap()
 }
 
 fn episode(task: Task, seed: u64, vis: Visibility, random_goal: bool) -> Run {
@@ -177,8 +184,8 @@ fn odd_but_finite_states_give_legal_actions() {
 fn arc_model_matches_the_twin() {
     for ch in ['E', 'S', 'O'] {
         let g = pushbench_sim::block::for_task(Task::Alphabet(ch)).unwrap();
-        let block = Block::new(&g.exterior, &g.holes, &g.pieces);
-        let contacts = ContactSet::new(&block.polygon, 15.0);
+        let block = Block::new(shape_of(Task::Alphabet(ch)));
+        let contacts = ContactSet::new(block.polygon(), 15.0);
         let inertia = Inertia {
             cog: g.center_of_gravity,
             inertia_ratio_px2: g.moment / g.mass,

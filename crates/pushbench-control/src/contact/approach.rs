@@ -6,7 +6,7 @@
 //! visibility graph of the start, the goal and the inflated hull's corners; corners outside
 //! the pusher's reachable box (walls) are dropped, so a route along a wall-side is refused.
 
-use super::shape::BlockShape;
+use crate::model::shape::BlockShape;
 use pushbench_planar::geometry::{
     Point, add, clamp_to_box, cross, dist, dot, norm, scale, sub, to_world, unit,
 };
@@ -33,7 +33,11 @@ pub struct Obstacle {
 impl Obstacle {
     /// The block at `pose` with clearance `clearance_px` (disc radius plus margin).
     pub fn around(shape: &BlockShape, pose: [f64; 3], clearance_px: f64, near_px: f64) -> Obstacle {
-        let outline: Vec<Point> = shape.exterior.iter().map(|&v| to_world(pose, v)).collect();
+        let outline: Vec<Point> = shape
+            .exterior()
+            .iter()
+            .map(|&v| to_world(pose, v))
+            .collect();
         let n = outline.len();
         let mut nodes = Vec::with_capacity(3 * n);
         let off = clearance_px + 1.0;

@@ -12,7 +12,7 @@ use pushbench_planar::geometry::{Point, add, cross, dot, scale, sub};
 use pushbench_planar::push_model::Inertia;
 
 use super::path::Radii;
-use super::shape::BlockShape;
+use crate::model::shape::BlockShape;
 
 /// Clearance kept from the reachable ends of a face, px (the disc would roll onto the corner).
 pub const FACE_END_MARGIN_PX: f64 = 4.0;

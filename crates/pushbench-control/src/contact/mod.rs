@@ -8,7 +8,7 @@
 //! walls get in the way, or progress stalls. See `docs/contact.md`.
 //!
 //! Module map:
-//! - [`shape`]: the block polygon, faces, hull, distances (from the spec).
+//! - the block's shape (polygon, faces, pieces, distances) is [`crate::model::shape`]'s.
 //! - [`model`]: a Chipmunk-order replay of the quasi-static push (the closed form is
 //!   `pushbench_planar::push_model`; vectors, polygons, Dubins words and the PD pusher are
 //!   `pushbench_planar`'s too).
@@ -20,12 +20,10 @@
 
 pub mod approach;
 pub mod contacts;
-pub mod identify;
 pub mod model;
 pub mod path;
 pub mod phases;
 pub mod planner;
-pub mod shape;
 pub mod track;
 
 use pushbench_planar::constants::walls_inside;
@@ -35,13 +33,13 @@ use pushbench_planar::push_model::Inertia;
 use pushbench_planar::pusher::PusherState;
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
+use crate::model::identify::{IdentifyConfig, ReplayFit, Sample};
+use crate::model::shape::BlockShape;
 use crate::{Action, ControlError, Controller, Observation};
 use contacts::ContactLibrary;
-use identify::{Identifier, IdentifyConfig, Sample};
 use model::{ModelState, QuasiStaticModel};
 use phases::{Context, Phase, PhaseConfig, Stats};
 use planner::{Arena, PlannerConfig};
-use shape::BlockShape;
 
 /// Tunables of the contact controller.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -67,7 +65,7 @@ struct Episode {
     /// Whether the last modelled step had the disc on the block.
     last_contact: bool,
     /// Online estimate of the withheld mass distribution (`None` when the spec gives it).
-    identifier: Option<Identifier>,
+    identifier: Option<ReplayFit<ModelState>>,
     /// Disc radius, px.
     radius_px: f64,
     /// What the phase machine did so far.
@@ -163,10 +161,10 @@ impl Episode {
                     cog: shape.area_centroid,
                     inertia_ratio_px2: shape.uniform_inertia_ratio_px2,
                 };
-                let b = bounds(&shape.exterior);
+                let b = bounds(shape.exterior());
                 (
                     prior,
-                    Some(Identifier::new(prior, b, IdentifyConfig::default())),
+                    Some(ReplayFit::new(prior, b, IdentifyConfig::default())),
                 )
             }
         };
@@ -178,7 +176,7 @@ impl Episode {
             ));
         }
         let goal_pieces = shape
-            .piece_vertices
+            .pieces
             .iter()
             .map(|p| p.iter().map(|&v| to_world(spec.goal, v)).collect())
             .collect();
@@ -254,7 +252,7 @@ impl Episode {
         let moved = norm(sub([s.pose[0], s.pose[1]], [prev.pose[0], prev.pose[1]]));
         let near_wall = |pose: [f64; 3]| {
             self.shape
-                .exterior
+                .exterior()
                 .iter()
                 .any(|&v| !self.arena.inside(to_world(pose, v), 4.0))
         };

@@ -10,7 +10,8 @@
 //! substep by substep in Chipmunk's order (positions, contacts, velocities from the contact
 //! solve with its penetration bias), which the tests check against the real physics.
 
-use super::shape::BlockShape;
+use crate::model::identify::OneStepModel;
+use crate::model::shape::BlockShape;
 use pushbench_planar::geometry::{
     Point, add, cross, dist, dot, norm, perp, rotate, scale, sub, to_body, to_world,
 };
@@ -80,19 +81,19 @@ pub struct QuasiStaticModel {
 impl QuasiStaticModel {
     /// Closest point on convex piece `i` to body-frame point `c`: (signed distance, point).
     fn piece_closest(&self, i: usize, c: Point) -> (f64, Point, Point) {
-        let piece = &self.shape.pieces[i];
-        let n = piece.vertices.len();
+        let (vertices, normals) = (&self.shape.pieces[i], &self.shape.piece_normals[i]);
+        let n = vertices.len();
         let mut max_sep = f64::NEG_INFINITY;
         let mut max_edge = 0;
         let mut best = (f64::INFINITY, c);
         for e in 0..n {
-            let a = piece.vertices[e];
-            let sep = dot(sub(c, a), piece.normals[e]);
+            let a = vertices[e];
+            let sep = dot(sub(c, a), normals[e]);
             if sep > max_sep {
                 max_sep = sep;
                 max_edge = e;
             }
-            let (q, _) = closest_on_segment(c, a, piece.vertices[(e + 1) % n]);
+            let (q, _) = closest_on_segment(c, a, vertices[(e + 1) % n]);
             let d = dist(c, q);
             if d < best.0 {
                 best = (d, q);
@@ -100,7 +101,7 @@ impl QuasiStaticModel {
         }
         if max_sep <= 0.0 {
             // Centre inside the piece: push out through the nearest edge.
-            let nrm = piece.normals[max_edge];
+            let nrm = normals[max_edge];
             let q = sub(c, scale(nrm, max_sep));
             (max_sep, q, scale(nrm, -1.0))
         } else {
@@ -230,5 +231,13 @@ impl QuasiStaticModel {
     /// Distance of a world point from the block's centre of gravity for a pose, px.
     pub fn distance_to_cog(&self, pose: [f64; 3], p: Point) -> f64 {
         norm(sub(p, to_world(pose, self.params.cog)))
+    }
+}
+
+impl OneStepModel for QuasiStaticModel {
+    type State = ModelState;
+
+    fn predict_pose(&self, params: &Inertia, start: &ModelState, action: Point) -> [f64; 3] {
+        self.step_with(params, start, action).0.pose
     }
 }

@@ -21,8 +21,8 @@ use super::contacts::{ContactLibrary, FaceContact};
 use super::model::{ModelState, QuasiStaticModel};
 use super::path::{CarPath, CarPose};
 use super::planner::{self, Arena, PlannerConfig};
-use super::shape::BlockShape;
 use super::track::{MAX_HORIZON, Problem, TrackWeights};
+use crate::model::shape::BlockShape;
 
 /// Tunables of the state machine (beyond the planner's).
 #[derive(Debug, Clone, Copy, PartialEq)]

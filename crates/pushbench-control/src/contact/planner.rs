@@ -13,7 +13,7 @@ use pushbench_planar::push_model::{Inertia, push_arc};
 use super::approach::{self, Obstacle};
 use super::contacts::{ContactLibrary, FaceContact};
 use super::path::{self, CarPath, CarPose};
-use super::shape::BlockShape;
+use crate::model::shape::BlockShape;
 
 /// How far the disc may overlap a wall's inner face, px. The kinematic disc passes through
 /// walls in this world (Chipmunk does not collide kinematic with static bodies), but a real
@@ -119,11 +119,7 @@ pub struct PushPlan {
 
 /// Coverage of the goal by the block at `pose`.
 pub fn pose_coverage(shape: &BlockShape, pose: [f64; 3], goal_pieces: &[Vec<Point>]) -> f64 {
-    let pieces: Vec<Vec<Point>> = shape
-        .piece_vertices
-        .iter()
-        .map(|p| p.iter().map(|&v| to_world(pose, v)).collect())
-        .collect();
+    let pieces = shape.pieces_world(pose);
     coverage(&pieces, goal_pieces)
 }
 
@@ -187,7 +183,7 @@ pub fn path_feasible(
         let car = path.sample(start, s);
         let bp = block_pose(params, car, face);
         if !shape
-            .exterior
+            .exterior()
             .iter()
             .all(|&v| arena.inside(to_world(bp, v), cfg.wall_margin_px))
         {
@@ -497,7 +493,7 @@ fn room_deficit(g: Point, arena: &Arena, shape: &BlockShape) -> f64 {
 /// Smallest distance from the block's outline to the walls at `pose`, px.
 fn wall_clearance(shape: &BlockShape, pose: [f64; 3], arena: &Arena) -> f64 {
     shape
-        .exterior
+        .exterior()
         .iter()
         .map(|&v| {
             let w = to_world(pose, v);

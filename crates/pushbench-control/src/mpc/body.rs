@@ -1,28 +1,27 @@
-//! The block as the controller knows it: polygon, pieces, area moments, symmetries, coverage.
+//! The block as the MPC plans with it: the shared shape, its area moments, symmetries, the
+//! pose metric and coverage.
 //!
 //! Everything here follows from the spec's shape alone (uniform density), which is why the
 //! `shape` visibility level loses little: only the centre of gravity and the moment of
-//! Push-T's T differ from the uniform-density values, and [`super::identify`] estimates those.
+//! Push-T's T differ from the uniform-density values, and [`crate::model::identify`] estimates those.
 
 use pushbench_planar::coverage::{overlap_area, pieces_area};
 use pushbench_planar::geometry::{Point, add, dist, sub, to_world, wrap_angle};
 use pushbench_planar::polygon::{Polygon, centroid, polar_second_moment, signed_area};
 use pushbench_planar::symmetry::{Equivalent, equivalent_pose, equivalents};
 
+use crate::model::shape::BlockShape;
+
 /// Smallest self-coverage at which a pose of the goal counts as equivalent (the MPC plans
 /// against the pose metric and finishes precisely, so a slightly looser value than the Dubins
 /// adapter's pays: see [`pushbench_planar::symmetry::equivalents`]).
 pub const SYMMETRY_COVERAGE: f64 = 0.94;
 
-/// The block's geometry and the numbers derived from it.
+/// The block's shape and the pose metric the MPC plans with.
 #[derive(Debug, Clone)]
 pub struct Block {
-    /// Outline with holes, body frame.
-    pub polygon: Polygon,
-    /// Convex pieces, body frame (coverage and the twin use them).
-    pub pieces: Vec<Vec<Point>>,
-    /// Area, px².
-    pub area_px2: f64,
+    /// The shared shape knowledge (outline, pieces, hull, distances), body frame.
+    pub shape: BlockShape,
     /// Area centroid, body frame, px (what coverage is most sensitive to).
     pub centroid: Point,
     /// Polar second moment of area about the centroid over the area, px².
@@ -40,9 +39,9 @@ pub struct Block {
 }
 
 impl Block {
-    /// Builds the block from the spec's shape.
-    pub fn new(exterior: &[Point], holes: &[Vec<Point>], pieces: &[Vec<Point>]) -> Block {
-        let polygon = Polygon::new(exterior, holes);
+    /// Builds the pose metric over the block's shape.
+    pub fn new(shape: BlockShape) -> Block {
+        let pieces = &shape.pieces;
         let area: f64 = pieces.iter().map(|p| signed_area(p).abs()).sum();
         let mut c = [0.0, 0.0];
         for p in pieces {
@@ -55,30 +54,30 @@ impl Block {
             let local: Vec<Point> = p.iter().map(|&v| sub(v, c)).collect();
             j += polar_second_moment(&local);
         }
-        let radius = polygon.rings[0]
+        let radius = shape
+            .exterior()
             .iter()
             .map(|&v| dist(v, c))
             .fold(0.0, f64::max);
-        let mut block = Block {
-            polygon,
-            pieces: pieces.to_vec(),
-            area_px2: area,
+        let symmetries = equivalents(pieces, c, SYMMETRY_COVERAGE);
+        Block {
+            shape,
             centroid: c,
             rho2_area_px2: j / area,
             radius_px: radius,
             rot_weight: 1.0,
-            symmetries: Vec::new(),
-        };
-        block.symmetries = equivalents(&block.pieces, block.centroid, SYMMETRY_COVERAGE);
-        block
+            symmetries,
+        }
+    }
+
+    /// The outline with holes, body frame.
+    pub fn polygon(&self) -> &Polygon {
+        &self.shape.outline
     }
 
     /// The pieces placed at an origin pose, world frame.
     pub fn world_pieces(&self, pose: [f64; 3]) -> Vec<Vec<Point>> {
-        self.pieces
-            .iter()
-            .map(|p| p.iter().map(|&v| to_world(pose, v)).collect())
-            .collect()
+        self.shape.pieces_world(pose)
     }
 
     /// Coverage of `goal_pieces` (world frame) by the block at `pose`, [0, 1].
@@ -125,8 +124,10 @@ mod tests {
     use pushbench_sim::env::Task;
 
     fn block(task: Task) -> Block {
-        let g = pushbench_sim::block::for_task(task).unwrap();
-        Block::new(&g.exterior, &g.holes, &g.pieces)
+        let spec =
+            pushbench_sim::spec::TaskSpec::for_task(task, pushbench_sim::spec::Visibility::Shape)
+                .unwrap();
+        Block::new(BlockShape::from_spec(spec.shape.as_ref().unwrap()).unwrap())
     }
 
     #[test]

@@ -10,15 +10,15 @@ use super::body::Block;
 use super::candidates::{self, Candidate};
 use super::contacts::ContactSet;
 use super::executor::{ExecParams, PathFollower, PushCtx, PushState, push_action};
-use super::identify::{InertiaId, PusherId};
 use super::planner::{Plan, PlanParams, Scene};
 use super::pusher::PusherTracker;
 use super::recovery::ProgressMonitor;
 use super::rollout::GoalCheck;
 use super::sampler::SamplerCtx;
 use crate::controller::{Action, ControlError, Controller, Observation};
+use crate::model::identify::{InertiaId, PusherId};
+use crate::model::shape::BlockShape;
 use pushbench_planar::geometry::{Point, clamp_to_box, dist, rotate, sub, to_body};
-use pushbench_planar::polygon::convex_hull;
 use pushbench_planar::push_model::Inertia;
 use pushbench_planar::symmetry::equivalent_pose;
 
@@ -125,7 +125,6 @@ struct Episode {
     contacts: ContactSet,
     graph: ApproachGraph,
     cands: Vec<Candidate>,
-    hull: Vec<Point>,
     inertia: Inertia,
     /// The twin's make-up; its pusher drive is the controller's model of the real one.
     twin: WorldParts,
@@ -229,7 +228,7 @@ impl Episode {
                 "malformed shape in the task spec".into(),
             ));
         }
-        let block = Block::new(&shape.exterior, &shape.holes, &shape.pieces);
+        let block = Block::new(BlockShape::from_spec(shape)?);
         let uniform = Inertia {
             cog: block.centroid,
             inertia_ratio_px2: block.rho2_area_px2,
@@ -251,10 +250,9 @@ impl Episode {
             cog,
             inertia_ratio_px2: moment / mass,
         };
-        let contacts = ContactSet::new(&block.polygon, radius_px);
-        let graph = ApproachGraph::new(&block.polygon, &contacts, radius_px);
+        let contacts = ContactSet::new(block.polygon(), radius_px);
+        let graph = ApproachGraph::new(block.polygon(), &contacts, radius_px);
         let cands = candidates::select(&contacts, &inertia, radius_px);
-        let hull = convex_hull(&block.polygon.rings[0]);
         let goal_pieces = block.world_pieces(spec.goal);
         let threshold = spec.success_coverage;
         let strict = spec.task == "push-t";
@@ -271,7 +269,6 @@ impl Episode {
             contacts,
             graph,
             cands,
-            hull,
             inertia,
             twin,
             goal: spec.goal,
@@ -323,7 +320,7 @@ impl Episode {
                     if matches!(self.phase, Phase::Plan) {
                         // Nothing feasible from here: back off and plan again next step.
                         action = Some(super::recovery::back_off(
-                            &self.block.polygon,
+                            self.block.polygon(),
                             pose,
                             p,
                             self.radius_px,
@@ -418,7 +415,7 @@ impl Episode {
         Ok(a)
     }
 
-    /// Online identification (see [`super::identify`]): refits the pusher gains when the
+    /// Online identification (see [`crate::model::identify`]): refits the pusher gains when the
     /// pusher model stops predicting the observed positions, and feeds clean single-contact
     /// steps to the mass-distribution estimate, which replaces the uniform-density prior
     /// between pushes when the spec withheld mass, moment and CoG.
@@ -437,13 +434,13 @@ impl Episode {
         let Some(prev) = self.last_state else { return };
         let before = [prev[2], prev[3], prev[4]];
         let after = [state[2], state[3], state[4]];
-        let hull_ok = |pose| super::planner::block_in_arena(&self.hull, pose, 3.0);
+        let hull_ok = |pose| super::planner::block_in_arena(&self.block.shape.hull, pose, 3.0);
         if !hull_ok(before) || !hull_ok(after) {
             return;
         }
         let b0 = to_body(before, [prev[0], prev[1]]);
         let b1 = to_body(after, [state[0], state[1]]);
-        let poly = &self.block.polygon;
+        let poly = self.block.polygon();
         let touching = |b| poly.signed_distance(b) < self.radius_px + 0.3;
         if !touching(b0) || !touching(b1) {
             return;
@@ -499,7 +496,7 @@ impl Episode {
         let f = cfg.exec.free_speed_px;
         path.speed_px = super::approach::safe_speed(
             &path.points,
-            &self.block.polygon,
+            self.block.polygon(),
             pose,
             self.radius_px,
             p,
@@ -564,10 +561,10 @@ impl Episode {
     /// Plans from the observed state; returns the phase to enter.
     fn plan(&self, pose: [f64; 3], p: Point, v: Point, cfg: &MpcConfig) -> Phase {
         let body_p = to_body(pose, p);
-        let clear = self.block.polygon.signed_distance(body_p) - self.radius_px;
+        let clear = self.block.polygon().signed_distance(body_p) - self.radius_px;
         let src =
             self.graph
-                .distances_from(&self.block.polygon, body_p, pose, clear + self.radius_px);
+                .distances_from(self.block.polygon(), body_p, pose, clear + self.radius_px);
         let scene = Scene {
             block: &self.block,
             contacts: &self.contacts,
@@ -581,7 +578,12 @@ impl Episode {
             prm: &cfg.plan,
         };
         let t0 = std::time::Instant::now();
-        let plans = scene.plan(&self.hull, pose, &src, 2 * cfg.twin_candidates.max(1));
+        let plans = scene.plan(
+            &self.block.shape.hull,
+            pose,
+            &src,
+            2 * cfg.twin_candidates.max(1),
+        );
         if cfg.verbose {
             eprintln!(
                 "plan at step {}: {} plans, reachable nodes {}, search {:.1} ms",
@@ -657,9 +659,9 @@ impl Episode {
                         // Roll the second push out from where the twin left the first.
                         let g = equivalent_pose(self.goal, &self.block.symmetries[plan.equivalent]);
                         let bp = to_body(out.end_pose, out.pusher);
-                        let clear2 = self.block.polygon.signed_distance(bp);
+                        let clear2 = self.block.polygon().signed_distance(bp);
                         let src2 = self.graph.distances_from(
-                            &self.block.polygon,
+                            self.block.polygon(),
                             bp,
                             out.end_pose,
                             clear2,

@@ -9,15 +9,16 @@
 //! too) with the very executor that will run them ([`executor`]), and the best twin outcome
 //! is executed closed-loop; after every push the controller replans from the observed state.
 //! Approaches go around the letter on a visibility graph ([`approach`]), and the controller
-//! estimates what the `shape` visibility level withholds ([`identify`]).
+//! estimates what the `shape` visibility level withholds
+//! ([`crate::model::identify`]'s kinematic fit and pusher-gain fit).
 //!
 //! Module map (vectors, polygons, coverage, goal symmetries, the arc model and the PD pusher
-//! are `pushbench_planar`'s): [`body`] the block, its symmetries and coverage; [`contacts`]
+//! are `pushbench_planar`'s): [`body`] the pose metric over the shared block shape ([`crate::model::shape`]),
+//! its symmetries and coverage; [`contacts`]
 //! where the disc can touch; [`candidates`] which of those the planner uses; [`pusher`] the
 //! pusher's velocity, tracked with its exact PD model; [`approach`] collision-free paths;
 //! [`planner`] the search; [`executor`] closed-loop execution; [`rollout`] twin rollouts of
-//! a plan; [`sampler`] cross-entropy search over pusher sweeps in the twin (escapes);
-//! [`identify`] online identification; [`recovery`] livelock and stall detection;
+//! a plan; [`sampler`] cross-entropy search over pusher sweeps in the twin (escapes); [`recovery`] livelock and stall detection;
 //! [`controller`] the [`Controller`](crate::Controller) itself. The design and the measured
 //! results are in `docs/mpc.md`.
 
@@ -27,7 +28,6 @@ pub mod candidates;
 pub mod contacts;
 pub mod controller;
 pub mod executor;
-pub mod identify;
 pub mod planner;
 pub mod pusher;
 pub mod recovery;

@@ -3,7 +3,7 @@
 //! The pusher's PD drive is exactly known ([`pushbench_planar::pusher`]): as long as its
 //! predictions match the observed positions, the model's velocity is the pusher's. When they
 //! stop matching (gains other than assumed), a finite difference stands in until
-//! identification ([`super::identify`]) refits the gains.
+//! identification ([`crate::model::identify`]) refits the gains.
 
 use pushbench_planar::geometry::Point;
 use pushbench_planar::pusher::{PusherModel, PusherState};

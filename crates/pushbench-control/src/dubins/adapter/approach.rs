@@ -13,7 +13,7 @@ use std::collections::BinaryHeap;
 
 use pushbench_sim::geometry::Point;
 
-use super::shape::BlockShape;
+use super::frame::ComFrameShape;
 use pushbench_planar::geometry::cross;
 use pushbench_planar::geometry::{Pose, norm_hypot, sub, to_body, to_world};
 
@@ -31,7 +31,7 @@ const ARC_STEP_RAD: f64 = 35.0 * std::f64::consts::PI / 180.0;
 /// The roadmap around the block in one pose, with distances from the pusher.
 #[derive(Debug, Clone)]
 pub struct ApproachPlanner<'a> {
-    shape: &'a BlockShape,
+    shape: &'a ComFrameShape,
     com_pose: Pose,
     clear_px: f64,
     goal_clear_px: f64,
@@ -64,7 +64,7 @@ impl<'a> ApproachPlanner<'a> {
     /// goal is a standoff close to the letter), and on legs from a start closer than that. Nodes
     /// outside `bounds` (`[x_min, y_min, x_max, y_max]`, px) are dropped.
     pub fn new(
-        shape: &'a BlockShape,
+        shape: &'a ComFrameShape,
         com_pose: Pose,
         pusher_world: Point,
         touch_px: f64,
@@ -78,9 +78,9 @@ impl<'a> ApproachPlanner<'a> {
         let mut nodes = vec![pusher_world];
         let start_body = to_body(com_pose, pusher_world);
         let mut source_body = start_body;
-        if shape.closest(start_body).distance_px < touch_px + 1.5 {
+        if shape.geometry.closest_feature(start_body).distance_px < touch_px + 1.5 {
             for _ in 0..RETREAT_STEPS {
-                let here = shape.signed_distance(source_body);
+                let here = shape.geometry.signed_distance_hypot(source_body);
                 if here >= touch_px + RETREAT_PX {
                     break;
                 }
@@ -91,7 +91,7 @@ impl<'a> ApproachPlanner<'a> {
                             source_body[0] + RETREAT_STEP_PX * a.cos(),
                             source_body[1] + RETREAT_STEP_PX * a.sin(),
                         ];
-                        (shape.signed_distance(q), q)
+                        (shape.geometry.signed_distance_hypot(q), q)
                     })
                     .max_by(|a, b| a.0.total_cmp(&b.0));
                 match best {
@@ -105,11 +105,11 @@ impl<'a> ApproachPlanner<'a> {
         }
         // Legs leaving the source may keep less clearance than the roadmap when the pusher
         // starts closer than that (never touching, though).
-        let source_clear_px = (shape.signed_distance(source_body) - 0.5)
+        let source_clear_px = (shape.geometry.signed_distance_hypot(source_body) - 0.5)
             .min(clear_px)
             .max(touch_px + 0.5);
         let source = nodes.len() - 1;
-        let ext = shape.exterior();
+        let ext = shape.geometry.exterior();
         let n = ext.len();
         let inside = |p: Point| {
             p[0] >= bounds[0] && p[0] <= bounds[2] && p[1] >= bounds[1] && p[1] <= bounds[3]
@@ -130,7 +130,7 @@ impl<'a> ApproachPlanner<'a> {
                 let a = o0 + turn * j as f64 / k;
                 let b = [v[0] + d * a.cos(), v[1] + d * a.sin()];
                 let w = to_world(com_pose, b);
-                if inside(w) && shape.signed_distance(b) >= clear_px - 1e-6 {
+                if inside(w) && shape.geometry.signed_distance_hypot(b) >= clear_px - 1e-6 {
                     nodes.push(w);
                 }
             }
@@ -152,7 +152,9 @@ impl<'a> ApproachPlanner<'a> {
 
     fn visible_with(&self, a: Point, b: Point, clear_px: f64) -> bool {
         let (ab, bb) = (to_body(self.com_pose, a), to_body(self.com_pose, b));
-        self.shape.segment_is_clear(ab, bb, clear_px - 1e-6)
+        self.shape
+            .geometry
+            .segment_is_clear(ab, bb, clear_px - 1e-6)
     }
 
     fn dijkstra(&mut self, source: usize) {

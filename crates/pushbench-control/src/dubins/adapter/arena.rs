@@ -6,7 +6,7 @@
 use pushbench_planar::constants::walls_inside;
 use pushbench_sim::geometry::Point;
 
-use super::shape::BlockShape;
+use super::frame::ComFrameShape;
 use pushbench_planar::geometry::Pose;
 
 /// The arena of one task.
@@ -23,9 +23,10 @@ impl Arena {
     }
 
     /// Smallest distance from the block's outline at `pose` to a wall (negative = through it), px.
-    pub fn wall_margin_px(&self, shape: &BlockShape, pose: Pose) -> f64 {
+    pub fn wall_margin_px(&self, shape: &ComFrameShape, pose: Pose) -> f64 {
         let w = self.walls();
         shape
+            .geometry
             .exterior_world(pose)
             .iter()
             .map(|p| {

@@ -12,7 +12,7 @@
 
 use pushbench_sim::geometry::Point;
 
-use super::shape::BlockShape;
+use super::frame::ComFrameShape;
 use crate::dubins::algorithm::FlatPushing;
 use pushbench_planar::geometry::cross;
 use pushbench_planar::geometry::{Pose, norm_hypot, rotate, sub, to_body, wrap_angle};
@@ -22,7 +22,7 @@ use pushbench_planar::pusher::{PusherModel, PusherState};
 #[derive(Debug, Clone, Copy)]
 pub struct StepModel<'a> {
     /// The block.
-    pub shape: &'a BlockShape,
+    pub shape: &'a ComFrameShape,
     /// The pusher's PD.
     pub pusher: &'a PusherModel,
     /// Pusher radius, px.
@@ -73,7 +73,7 @@ impl StepModel<'_> {
             ];
             bv = [0.0; 3];
             let pb = to_body(pose, p);
-            let c = self.shape.closest(pb);
+            let c = self.shape.geometry.closest_feature(pb);
             let depth = self.radius_px - c.distance_px;
             let d = sub(c.point, pb);
             let len = norm_hypot(d);

@@ -11,8 +11,9 @@
 
 use pushbench_sim::geometry::Point;
 
-use super::shape::{BlockShape, Feature};
+use super::frame::ComFrameShape;
 use crate::dubins::algorithm::{FlatPushing, LimitSurface, PointContact};
+use crate::model::shape::Feature;
 use pushbench_planar::geometry::cross;
 use pushbench_planar::geometry::{norm_hypot, wrap_angle};
 
@@ -72,8 +73,8 @@ const SCAN_STEP_RAD: f64 = 0.5 * std::f64::consts::PI / 180.0;
 
 /// The convex exterior corners where a disc of `radius_px` can push towards the centre of mass
 /// (the straight push lies inside the usable cone by at least `min_half_rad` on both sides).
-pub fn contact_sites(shape: &BlockShape, radius_px: f64, min_half_rad: f64) -> Vec<ContactSite> {
-    let ext = shape.exterior();
+pub fn contact_sites(shape: &ComFrameShape, radius_px: f64, min_half_rad: f64) -> Vec<ContactSite> {
+    let ext = shape.geometry.exterior();
     let n = ext.len();
     let mut out = Vec::new();
     for i in 0..n {
@@ -96,7 +97,9 @@ pub fn contact_sites(shape: &BlockShape, radius_px: f64, min_half_rad: f64) -> V
             let f = ContactSite::direction(a0 + rel);
             [0.5, 6.0].iter().all(|&gap| {
                 let d = radius_px + gap;
-                let c = shape.closest([v[0] - d * f[0], v[1] - d * f[1]]);
+                let c = shape
+                    .geometry
+                    .closest_feature([v[0] - d * f[0], v[1] - d * f[1]]);
                 c.distance_px >= d - 0.05
                     || matches!(c.feature, Feature::Vertex { ring: 0, index } if index == i)
             })

@@ -13,9 +13,9 @@ use super::approach::Route;
 use super::arena::Arena;
 use super::config::AdapterConfig;
 use super::contacts::{ContactSite, contact_sites};
+use super::frame::ComFrameShape;
 use super::goal::GoalSet;
 use super::identify::Probe;
-use super::shape::BlockShape;
 use crate::ControlError;
 use crate::dubins::algorithm::{DubinsPath, FlatPushing, Stabilizer};
 use pushbench_planar::geometry::{Pose, norm_hypot, sub, to_body, to_world, wrap_angle};
@@ -80,7 +80,7 @@ enum Next {
 #[derive(Debug, Clone)]
 pub struct Adapter {
     cfg: AdapterConfig,
-    shape: BlockShape,
+    shape: ComFrameShape,
     sites: Vec<ContactSite>,
     goals: GoalSet,
     model: PusherModel,
@@ -105,7 +105,7 @@ pub struct Adapter {
 impl Adapter {
     /// Builds the adapter for one episode from the task specification.
     pub fn new(cfg: AdapterConfig, spec: &TaskSpec) -> Result<Adapter, ControlError> {
-        let shape = BlockShape::from_spec(spec)?;
+        let shape = ComFrameShape::from_spec(spec)?;
         let radius_px = spec
             .pusher_radius
             .ok_or(ControlError::MissingSpec("the pusher radius"))?;
@@ -252,7 +252,9 @@ impl Adapter {
 
     fn on_select(&mut self, p: Point, v: Point, pose: Pose) -> Next {
         let pb = to_body(pose, p);
-        if self.shape.inside_exterior(pb) && self.shape.signed_distance(pb) > -self.radius_px {
+        if self.shape.geometry.inside_exterior(pb)
+            && self.shape.geometry.signed_distance_hypot(pb) > -self.radius_px
+        {
             // Inside a hole (or deep in the material): leave through the nearest outer edge.
             let c = self.exterior_exit(pb);
             return Next::Go(Phase::Escape(to_world(pose, c)));
@@ -289,7 +291,8 @@ impl Adapter {
 
     fn on_escape(&mut self, target: Point, p: Point, v: Point, pose: Pose) -> Next {
         let pb = to_body(pose, p);
-        if !self.shape.inside_exterior(pb) && self.shape.signed_distance(pb) > self.radius_px + 2.0
+        if !self.shape.geometry.inside_exterior(pb)
+            && self.shape.geometry.signed_distance_hypot(pb) > self.radius_px + 2.0
         {
             return Next::Go(Phase::Select);
         }
@@ -309,7 +312,7 @@ impl Adapter {
 
     /// A point outside the exterior ring beyond its nearest edge, body frame.
     fn exterior_exit(&self, pb: Point) -> Point {
-        let ext = self.shape.exterior();
+        let ext = self.shape.geometry.exterior();
         let n = ext.len();
         let mut best = (f64::INFINITY, pb);
         for i in 0..n {

@@ -6,7 +6,7 @@ use pushbench_planar::coverage::coverage;
 use pushbench_planar::geometry::{Point, Pose};
 use pushbench_planar::symmetry::turn_equivalents;
 
-use super::shape::BlockShape;
+use super::frame::ComFrameShape;
 
 /// Coverage a symmetric copy of the goal must reach to count as another goal (the adapter
 /// stops on coverage, so an equivalent must nearly succeed by itself: see
@@ -25,15 +25,15 @@ pub struct GoalSet {
 impl GoalSet {
     /// The goal set of `shape` for the centre-of-mass goal pose `goal`: the goal turned about
     /// the centre of mass wherever it covers its own footprint nearly as well.
-    pub fn new(shape: &BlockShape, goal: Pose) -> GoalSet {
+    pub fn new(shape: &ComFrameShape, goal: Pose) -> GoalSet {
         GoalSet {
-            poses: turn_equivalents(&shape.pieces, goal, EQUIVALENT_COVERAGE),
-            pieces: shape.pieces_world(goal),
+            poses: turn_equivalents(&shape.geometry.pieces, goal, EQUIVALENT_COVERAGE),
+            pieces: shape.geometry.pieces_world(goal),
         }
     }
 
     /// Coverage of the goal by the block at centre-of-mass pose `pose`.
-    pub fn coverage(&self, shape: &BlockShape, pose: Pose) -> f64 {
-        coverage(&shape.pieces_world(pose), &self.pieces)
+    pub fn coverage(&self, shape: &ComFrameShape, pose: Pose) -> f64 {
+        coverage(&shape.geometry.pieces_world(pose), &self.pieces)
     }
 }

@@ -1,7 +1,7 @@
 //! The benchmark adapter: everything that maps Push-Alphabet onto the unchanged fixed-contact
 //! method of [`super::algorithm`].
 //!
-//! - [`shape`]: the letter in its centre-of-mass frame, distance queries.
+//! - [`frame`]: the shared block shape in the centre-of-mass frame, the limit surface.
 //! - [`contacts`]: corners a disc can push and the cone of forces each offers (the method's μ prior).
 //! - [`identify`]: probing pushes that identify the effective μ online.
 //! - [`approach`]: collision-free routes around the letter to the next contact.
@@ -17,9 +17,9 @@ pub mod command;
 pub mod config;
 pub mod contacts;
 pub mod engine;
+pub mod frame;
 pub mod goal;
 pub mod identify;
-pub mod shape;
 
 pub use config::AdapterConfig;
 pub use engine::Adapter;

@@ -268,7 +268,7 @@ impl Adapter {
         holding: &[bool],
     ) -> Option<Candidate> {
         let w = self.arena.walls();
-        let ext = self.shape.exterior_world(pose);
+        let ext = self.shape.geometry.exterior_world(pose);
         let lo = |i: usize| ext.iter().map(|p| p[i]).fold(f64::INFINITY, f64::min);
         let hi = |i: usize| ext.iter().map(|p| p[i]).fold(f64::NEG_INFINITY, f64::max);
         let mut away = [0.0, 0.0];

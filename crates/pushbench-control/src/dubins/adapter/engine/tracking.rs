@@ -7,8 +7,8 @@ use pushbench_sim::geometry::Point;
 use super::{Adapter, Engagement, Next, Phase, Progress};
 use crate::dubins::adapter::command::{StepGoal, StepModel, solve_target};
 use crate::dubins::adapter::identify::{Probe, fit_gain};
-use crate::dubins::adapter::shape::Feature;
 use crate::dubins::algorithm::FlatPushing;
+use crate::model::shape::Feature;
 use pushbench_planar::geometry::{Pose, integrate_body_twist, norm_hypot, sub, to_body, to_world};
 
 /// Distance of the touched point from the corner beyond which the pusher has slipped off, px.
@@ -194,7 +194,7 @@ impl Adapter {
         let pb = to_body(pose, p);
         let s = &self.sites[site];
         let gap = norm_hypot(sub(pb, s.point_px)) - self.radius_px;
-        let c = self.shape.closest(pb);
+        let c = self.shape.geometry.closest_feature(pb);
         let on = matches!(c.feature, Feature::Vertex { ring: 0, index } if index == s.vertex)
             || norm_hypot(sub(c.point, s.point_px)) < SLIP_PX;
         (gap, on)

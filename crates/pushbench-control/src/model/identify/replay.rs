@@ -1,8 +1,7 @@
-//! Identifying what the spec withholds (visibility `shape`: centre of gravity and I/m) from
-//! how the block actually moved under the controller's own pushes.
+//! CoG and I/m by replaying a one-step model (the `contact` controller's identification).
 //!
 //! Every step in contact leaves a sample: the state before, the action, and the observed
-//! pose after. The estimate minimises the quasi-static model's one-step prediction error over
+//! pose after. The estimate minimises a one-step model's prediction error over
 //! the recent samples (Gauss–Newton on `(cog_x, cog_y, ln k)` with finite differences),
 //! regularised toward the uniform-density prior so a few poor samples cannot run away.
 //! With a frictionless point push the motion reveals all three: the rotation per px of push
@@ -14,16 +13,24 @@ use std::collections::VecDeque;
 use pushbench_planar::geometry::{Point, wrap_angle};
 use pushbench_planar::push_model::Inertia;
 
-use super::model::{ModelState, QuasiStaticModel};
+/// A one-step model of the block under a push whose mass distribution is a parameter: what
+/// [`ReplayFit`] replays (the `contact` controller's Chipmunk-order quasi-static model).
+pub trait OneStepModel {
+    /// Everything the model needs at the start of a step besides the block parameters.
+    type State;
+    /// Block origin pose `[x px, y px, θ rad]` after one control step from `start` with
+    /// `action` (px), under block parameters `params`.
+    fn predict_pose(&self, params: &Inertia, start: &Self::State, action: Point) -> [f64; 3];
+}
 
 /// Samples kept (the most recent), steps.
 pub const MAX_SAMPLES: usize = 48;
 
 /// One observed push step.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sample {
+pub struct Sample<S> {
     /// Estimated state before the step.
-    pub start: ModelState,
+    pub start: S,
     /// Action sent, px.
     pub action: Point,
     /// Observed block pose after the step (angle unwrapped near the start's).
@@ -54,20 +61,21 @@ impl Default for IdentifyConfig {
     }
 }
 
-/// Online estimate of the block's centre of gravity and I/m.
+/// Online estimate of the block's centre of gravity and I/m by replaying samples through a
+/// [`OneStepModel`] (Gauss–Newton).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Identifier {
-    samples: VecDeque<Sample>,
+pub struct ReplayFit<S> {
+    samples: VecDeque<Sample<S>>,
     prior: Inertia,
     estimate: Inertia,
     cfg: IdentifyConfig,
     bounds: [f64; 4],
 }
 
-impl Identifier {
+impl<S> ReplayFit<S> {
     /// Starts from `prior`; the centre of gravity is kept inside `bounds` (body frame, px).
-    pub fn new(prior: Inertia, bounds: [f64; 4], cfg: IdentifyConfig) -> Identifier {
-        Identifier {
+    pub fn new(prior: Inertia, bounds: [f64; 4], cfg: IdentifyConfig) -> ReplayFit<S> {
+        ReplayFit {
             samples: VecDeque::with_capacity(MAX_SAMPLES),
             prior,
             estimate: prior,
@@ -92,7 +100,7 @@ impl Identifier {
     }
 
     /// Adds a sample (drops the oldest beyond [`MAX_SAMPLES`]).
-    pub fn record(&mut self, s: Sample) {
+    pub fn record(&mut self, s: Sample<S>) {
         if self.samples.len() == MAX_SAMPLES {
             self.samples.pop_front();
         }
@@ -106,14 +114,17 @@ impl Identifier {
         }
     }
 
-    fn residuals(&self, model: &QuasiStaticModel, p: [f64; 3], out: &mut Vec<f64>) {
+    fn residuals<M>(&self, model: &M, p: [f64; 3], out: &mut Vec<f64>)
+    where
+        M: OneStepModel<State = S>,
+    {
         out.clear();
         let params = self.params_of(p);
         for s in &self.samples {
-            let (n, _) = model.step_with(&params, &s.start, s.action);
-            out.push(n.pose[0] - s.observed[0]);
-            out.push(n.pose[1] - s.observed[1]);
-            out.push(self.cfg.angle_lever_px * wrap_angle(n.pose[2] - s.observed[2]));
+            let pose = model.predict_pose(&params, &s.start, s.action);
+            out.push(pose[0] - s.observed[0]);
+            out.push(pose[1] - s.observed[1]);
+            out.push(self.cfg.angle_lever_px * wrap_angle(pose[2] - s.observed[2]));
         }
         out.push((p[0] - self.prior.cog[0]) / self.cfg.cog_sigma_px);
         out.push((p[1] - self.prior.cog[1]) / self.cfg.cog_sigma_px);
@@ -121,7 +132,10 @@ impl Identifier {
     }
 
     /// Runs up to `iterations` Gauss–Newton steps; returns whether the estimate changed.
-    pub fn refine(&mut self, model: &QuasiStaticModel, iterations: usize) -> bool {
+    pub fn refine<M>(&mut self, model: &M, iterations: usize) -> bool
+    where
+        M: OneStepModel<State = S>,
+    {
         if self.samples.len() < self.cfg.min_samples {
             return false;
         }
