@@ -13,7 +13,8 @@
 //! - [`perception`], [`vision`]: pose estimation from RGB frames, and the wrapper that feeds it
 //!   to a state controller.
 //! - [`mpc`]: receding-horizon MPC over push primitives (Push-Alphabet and Push-T).
-//! - [`model`]: model knowledge the controllers share (block shape, ...).
+//! - [`model`]: model knowledge the controllers share: the block's shape, CoG and I/m
+//!   identification, the approach roadmaps' search.
 //! - [`pusher`]: the pusher drive a controller assumes (the spec's, or gym_pusht's).
 
 pub mod contact;

@@ -2,10 +2,10 @@
 //! and a few closed-loop episodes.
 
 use pushbench_control::dubins::adapter::approach::ApproachPlanner;
-use pushbench_control::dubins::adapter::contacts::contact_sites;
 use pushbench_control::dubins::adapter::frame::ComFrameShape;
 use pushbench_control::dubins::adapter::goal::GoalSet;
 use pushbench_control::dubins::adapter::identify::{Probe, fit_gain};
+use pushbench_control::dubins::adapter::sites::contact_sites;
 use pushbench_control::dubins::{by_name, direct, refined};
 use pushbench_control::{ControlError, Controller, Observation};
 use pushbench_planar::geometry::{integrate_body_twist, norm_hypot, sub, to_body};

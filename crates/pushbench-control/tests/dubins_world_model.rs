@@ -1,8 +1,8 @@
 //! Checks the method's model against the benchmark world: a disc pushing a letter's corner
 //! moves it along the limit-surface twist `A·w` of the force through the corner.
 
-use pushbench_control::dubins::adapter::contacts::contact_sites;
 use pushbench_control::dubins::adapter::frame::ComFrameShape;
+use pushbench_control::dubins::adapter::sites::contact_sites;
 use pushbench_planar::geometry::{body_twist_between, to_world};
 use pushbench_sim::env::{Env, EnvConfig, Task};
 use pushbench_sim::spec::{TaskSpec, Visibility};

@@ -4,8 +4,8 @@
 use pushbench_control::model::shape::BlockShape;
 use pushbench_control::mpc::body::Block;
 use pushbench_control::mpc::candidates;
-use pushbench_control::mpc::contacts::ContactSet;
 use pushbench_control::mpc::executor::{ExecParams, PushCtx, PushState};
+use pushbench_control::mpc::touches::ContactSet;
 use pushbench_control::mpc::{MpcController, rollout};
 use pushbench_control::{ControlError, Controller, Observation};
 use pushbench_planar::geometry::to_world;

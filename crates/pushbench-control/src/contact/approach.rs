@@ -6,6 +6,7 @@
 //! visibility graph of the start, the goal and the inflated hull's corners; corners outside
 //! the pusher's reachable box (walls) are dropped, so a route along a wall-side is refused.
 
+use crate::model::roadmap::{ShortestPaths, in_box, shortest_paths};
 use crate::model::shape::BlockShape;
 use pushbench_planar::geometry::{
     Point, add, clamp_to_box, cross, dist, dot, norm, scale, sub, to_world, unit,
@@ -145,51 +146,24 @@ pub fn plan(
     if !obstacle.blocks_leg(start, goal, true, true) {
         return Some(vec![start, goal]);
     }
-    let inside =
-        |p: Point| p[0] >= bounds[0] && p[0] <= bounds[2] && p[1] >= bounds[1] && p[1] <= bounds[3];
     let mut nodes = vec![start, goal];
-    nodes.extend(obstacle.nodes.iter().copied().filter(|&p| inside(p)));
-    let n = nodes.len();
-    // Dijkstra over the (small) visibility graph.
-    let mut dist = vec![f64::INFINITY; n];
-    let mut prev = vec![usize::MAX; n];
-    let mut done = vec![false; n];
-    dist[0] = 0.0;
-    for _ in 0..n {
-        let mut u = usize::MAX;
-        let mut best = f64::INFINITY;
-        for i in 0..n {
-            if !done[i] && dist[i] < best {
-                best = dist[i];
-                u = i;
-            }
-        }
-        if u == usize::MAX || u == 1 {
-            break;
-        }
-        done[u] = true;
-        for v in 0..n {
-            if done[v] || v == u {
-                continue;
-            }
-            let d = dist[u] + norm(sub(nodes[v], nodes[u]));
-            if d < dist[v] && !obstacle.blocks_leg(nodes[u], nodes[v], u == 0, v == 1) {
-                dist[v] = d;
-                prev[v] = u;
-            }
-        }
-    }
-    if !dist[1].is_finite() {
-        return None;
-    }
-    let mut path = vec![nodes[1]];
-    let mut u = 1;
-    while prev[u] != usize::MAX {
-        u = prev[u];
-        path.push(nodes[u]);
-    }
-    path.reverse();
-    Some(path)
+    nodes.extend(
+        obstacle
+            .nodes
+            .iter()
+            .copied()
+            .filter(|&p| in_box(p, bounds)),
+    );
+    // Dijkstra over the (small) visibility graph, from the start until the goal settles.
+    let mut paths = ShortestPaths::from_sources(nodes.len(), [(0, 0.0)]);
+    shortest_paths(
+        &mut paths,
+        None,
+        Some(1),
+        |u, v| norm(sub(nodes[v], nodes[u])),
+        |u, v| !obstacle.blocks_leg(nodes[u], nodes[v], u == 0, v == 1),
+    );
+    Some(paths.chain(1)?.into_iter().map(|k| nodes[k]).collect())
 }
 
 /// Length of a polyline, px.

@@ -8,18 +8,19 @@
 //! walls get in the way, or progress stalls. See `docs/contact.md`.
 //!
 //! Module map:
-//! - the block's shape (polygon, faces, pieces, distances) is [`crate::model::shape`]'s.
+//! - the block's shape (polygon, faces, pieces, distances) is [`crate::model::shape`]'s, the
+//!   CoG and I/m identification [`crate::model::identify::replay`]'s (over [`model`]).
 //! - [`model`]: a Chipmunk-order replay of the quasi-static push (the closed form is
 //!   `pushbench_planar::push_model`; vectors, polygons, Dubins words and the PD pusher are
 //!   `pushbench_planar`'s too).
-//! - [`contacts`]: the contact library (face pushes through the CoG and offset pushes).
+//! - [`face_pushes`]: the contact library (face pushes through the CoG and offset pushes).
 //! - [`path`]: the centre of gravity's path while a face is pushed (Dubins words).
 //! - [`approach`]: collision-free disc paths around the block and their tracking.
 //! - [`planner`]: choosing the face and path that reach the goal soonest.
 //! - [`phases`]: the plan → approach → push → replan state machine.
 
 pub mod approach;
-pub mod contacts;
+pub mod face_pushes;
 pub mod model;
 pub mod path;
 pub mod phases;
@@ -36,7 +37,7 @@ use pushbench_sim::spec::{TaskSpec, Visibility};
 use crate::model::identify::{IdentifyConfig, ReplayFit, Sample};
 use crate::model::shape::BlockShape;
 use crate::{Action, ControlError, Controller, Observation};
-use contacts::ContactLibrary;
+use face_pushes::ContactLibrary;
 use model::{ModelState, QuasiStaticModel};
 use phases::{Context, Phase, PhaseConfig, Stats};
 use planner::{Arena, PlannerConfig};

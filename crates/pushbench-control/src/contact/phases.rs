@@ -17,7 +17,7 @@ use pushbench_planar::geometry::{
 use pushbench_planar::push_model::Inertia;
 
 use super::approach::{self, MotionLimits};
-use super::contacts::{ContactLibrary, FaceContact};
+use super::face_pushes::{ContactLibrary, FaceContact};
 use super::model::{ModelState, QuasiStaticModel};
 use super::path::{CarPath, CarPose};
 use super::planner::{self, Arena, PlannerConfig};

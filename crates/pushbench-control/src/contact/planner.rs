@@ -11,7 +11,7 @@ use pushbench_planar::geometry::{
 use pushbench_planar::push_model::{Inertia, push_arc};
 
 use super::approach::{self, Obstacle};
-use super::contacts::{ContactLibrary, FaceContact};
+use super::face_pushes::{ContactLibrary, FaceContact};
 use super::path::{self, CarPath, CarPose};
 use crate::model::shape::BlockShape;
 

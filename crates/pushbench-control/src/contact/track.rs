@@ -8,7 +8,7 @@
 
 use pushbench_planar::geometry::{Point, clamp_to_box, sub, to_body, to_world, wrap_angle};
 
-use super::contacts::FaceContact;
+use super::face_pushes::FaceContact;
 use super::model::{ModelState, QuasiStaticModel};
 
 /// Longest horizon, steps.

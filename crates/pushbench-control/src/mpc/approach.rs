@@ -8,7 +8,8 @@
 //! position as a source and drops nodes that the arena walls make unreachable for the current
 //! pose. The last leg runs from the node next to the contact straight down the contact normal.
 
-use super::contacts::ContactSet;
+use super::touches::ContactSet;
+use crate::model::roadmap::{ShortestPaths, shortest_paths};
 use pushbench_planar::constants::WALL_INNER;
 use pushbench_planar::geometry::{Point, add, dist, scale, to_world};
 use pushbench_planar::polygon::Polygon;
@@ -210,73 +211,34 @@ impl ApproachGraph {
             .collect();
         let region = polygon.region(start);
         let need = start_clear_px.min(self.radius_px + CLEARANCE_PX) - SLACK_PX;
-        let mut d = vec![f64::INFINITY; n];
-        let mut prev = vec![usize::MAX; n];
-        for k in 0..n {
-            if ok[k]
+        // The start reaches every in-arena node of its region it can see; then Dijkstra on
+        // the dense visibility graph restricted to in-arena nodes.
+        let first = (0..n).filter(|&k| {
+            ok[k]
                 && Some(self.node_region[k]) == region
                 && polygon.segment_distance(start, self.nodes[k]) >= need
-            {
-                d[k] = dist(start, self.nodes[k]);
-                prev[k] = n; // from the start
-            }
-        }
-        // Dijkstra on the dense visibility graph restricted to in-arena nodes.
-        let mut done = vec![false; n];
-        for _ in 0..n {
-            let mut u = usize::MAX;
-            let mut best = f64::INFINITY;
-            for k in 0..n {
-                if !done[k] && d[k] < best {
-                    best = d[k];
-                    u = k;
-                }
-            }
-            if u == usize::MAX {
-                break;
-            }
-            done[u] = true;
-            for k in 0..n {
-                if done[k] || !ok[k] || !self.visible[u * n + k] {
-                    continue;
-                }
-                let v = best + dist(self.nodes[u], self.nodes[k]);
-                if v < d[k] {
-                    d[k] = v;
-                    prev[k] = u;
-                }
-            }
-        }
-        Sources {
-            start,
-            dist_px: d,
-            prev,
-        }
+        });
+        let mut paths =
+            ShortestPaths::from_sources(n, first.map(|k| (k, dist(start, self.nodes[k]))));
+        shortest_paths(
+            &mut paths,
+            None,
+            None,
+            |u, k| dist(self.nodes[u], self.nodes[k]),
+            |u, k| ok[k] && self.visible[u * n + k],
+        );
+        Sources { start, paths }
     }
 
     /// Path length from the query's start to contact `c`, px (∞ if unreachable).
     pub fn length_to(&self, src: &Sources, c: usize) -> f64 {
         let k = self.contact_node[c];
-        src.dist_px[k] + dist(self.nodes[k], self.pre_contact[c]) + CLEARANCE_PX
+        src.paths.dist_px[k] + dist(self.nodes[k], self.pre_contact[c]) + CLEARANCE_PX
     }
 
     /// World-frame path to contact `c` (ending at the touching disc centre `touch`).
     pub fn path_to(&self, src: &Sources, c: usize, pose: [f64; 3], touch: Point) -> Option<Path> {
-        let n = self.nodes.len();
-        let k = self.contact_node[c];
-        if !src.dist_px[k].is_finite() {
-            return None;
-        }
-        let mut chain = vec![k];
-        let mut u = k;
-        while src.prev[u] != n {
-            u = src.prev[u];
-            if u == usize::MAX || chain.len() > n {
-                return None;
-            }
-            chain.push(u);
-        }
-        chain.reverse();
+        let chain = src.paths.chain(self.contact_node[c])?;
         let mut pts = vec![to_world(pose, src.start)];
         pts.extend(chain.iter().map(|&i| to_world(pose, self.nodes[i])));
         pts.push(to_world(pose, self.pre_contact[c]));
@@ -295,8 +257,7 @@ impl ApproachGraph {
 pub struct Sources {
     /// The query's start, body frame, px.
     pub start: Point,
-    /// Distance to each node, px.
-    pub dist_px: Vec<f64>,
-    /// Predecessor of each node (`nodes.len()` = the start, `usize::MAX` = unreached).
-    prev: Vec<usize>,
+    /// Distances (px) and predecessors of the nodes; a node the start reaches directly has no
+    /// predecessor.
+    pub paths: ShortestPaths,
 }

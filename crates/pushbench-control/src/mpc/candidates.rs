@@ -5,7 +5,7 @@
 //! (a px of tracking error changes the arc completely). What remains is re-weighted whenever
 //! the mass-distribution estimate changes.
 
-use super::contacts::ContactSet;
+use super::touches::ContactSet;
 use pushbench_planar::geometry::dot;
 use pushbench_planar::push_model::{Inertia, PushTwist, point_speed, push_twist};
 

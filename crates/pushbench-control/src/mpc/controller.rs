@@ -8,13 +8,13 @@ use pushbench_sim::spec::{TaskSpec, Visibility};
 use super::approach::ApproachGraph;
 use super::body::Block;
 use super::candidates::{self, Candidate};
-use super::contacts::ContactSet;
 use super::executor::{ExecParams, PathFollower, PushCtx, PushState, push_action};
 use super::planner::{Plan, PlanParams, Scene};
 use super::pusher::PusherTracker;
 use super::recovery::ProgressMonitor;
 use super::rollout::GoalCheck;
 use super::sampler::SamplerCtx;
+use super::touches::ContactSet;
 use crate::controller::{Action, ControlError, Controller, Observation};
 use crate::model::identify::{InertiaId, PusherId};
 use crate::model::shape::BlockShape;
@@ -589,7 +589,7 @@ impl Episode {
                 "plan at step {}: {} plans, reachable nodes {}, search {:.1} ms",
                 self.steps,
                 plans.len(),
-                src.dist_px.iter().filter(|d| d.is_finite()).count(),
+                src.paths.dist_px.iter().filter(|d| d.is_finite()).count(),
                 t0.elapsed().as_secs_f64() * 1e3
             );
         }

@@ -9,7 +9,7 @@
 //! small slide along the surface (a neighbouring contact) steers the arc toward the push's
 //! target. The same code drives the real environment and the twin rollouts.
 
-use super::contacts::ContactSet;
+use super::touches::ContactSet;
 use pushbench_planar::geometry::{Point, add, dist, norm, scale, sub, to_world, unit};
 use pushbench_planar::push_model::{
     Inertia, PushTwist, advance, point_rate, point_speed, push_twist,
@@ -242,7 +242,7 @@ pub fn push_action(
     }
     st.last_pose = Some(pose);
     let c = ctx.contacts.all[st.contact];
-    let hold = |c: &super::contacts::Contact, pose: [f64; 3]| {
+    let hold = |c: &super::touches::Contact, pose: [f64; 3]| {
         to_world(pose, sub(c.center, scale(c.normal, ctx.prm.press_px)))
     };
     if st.stopping {

@@ -13,19 +13,19 @@
 //! ([`crate::model::identify`]'s kinematic fit and pusher-gain fit).
 //!
 //! Module map (vectors, polygons, coverage, goal symmetries, the arc model and the PD pusher
-//! are `pushbench_planar`'s): [`body`] the pose metric over the shared block shape ([`crate::model::shape`]),
-//! its symmetries and coverage; [`contacts`]
-//! where the disc can touch; [`candidates`] which of those the planner uses; [`pusher`] the
-//! pusher's velocity, tracked with its exact PD model; [`approach`] collision-free paths;
-//! [`planner`] the search; [`executor`] closed-loop execution; [`rollout`] twin rollouts of
-//! a plan; [`sampler`] cross-entropy search over pusher sweeps in the twin (escapes); [`recovery`] livelock and stall detection;
-//! [`controller`] the [`Controller`](crate::Controller) itself. The design and the measured
+//! are `pushbench_planar`'s; the block's shape, identification and the roadmap search are
+//! [`crate::model`]'s): [`body`] the pose metric over the shared block shape, its symmetries
+//! and coverage; [`touches`] where the disc can touch; [`candidates`] which of those the
+//! planner uses; [`pusher`] the pusher's velocity, tracked with its exact PD model;
+//! [`approach`] collision-free paths; [`planner`] the search; [`executor`] closed-loop
+//! execution; [`rollout`] twin rollouts of a plan; [`sampler`] cross-entropy search over pusher
+//! sweeps in the twin (escapes); [`recovery`] livelock and stall detection; [`controller`] the
+//! [`Controller`](crate::Controller) itself. The design and the measured
 //! results are in `docs/mpc.md`.
 
 pub mod approach;
 pub mod body;
 pub mod candidates;
-pub mod contacts;
 pub mod controller;
 pub mod executor;
 pub mod planner;
@@ -33,5 +33,6 @@ pub mod pusher;
 pub mod recovery;
 pub mod rollout;
 pub mod sampler;
+pub mod touches;
 
 pub use controller::{MpcConfig, MpcController};

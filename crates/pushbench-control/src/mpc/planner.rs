@@ -13,8 +13,8 @@
 use super::approach::{ApproachGraph, Sources, in_arena};
 use super::body::Block;
 use super::candidates::Candidate;
-use super::contacts::ContactSet;
 use super::executor::ExecParams;
+use super::touches::ContactSet;
 use pushbench_planar::constants::WALL_INNER;
 use pushbench_planar::geometry::{Point, to_world, wrap_angle};
 use pushbench_planar::push_model::{Inertia, advance};

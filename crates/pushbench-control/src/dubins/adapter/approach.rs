@@ -8,12 +8,10 @@
 //! candidate contact of a selection: a candidate's approach cost is the best visible node's
 //! distance plus the last straight leg.
 
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
-
 use pushbench_sim::geometry::Point;
 
 use super::frame::ComFrameShape;
+use crate::model::roadmap::{ShortestPaths, in_box, shortest_paths};
 use pushbench_planar::geometry::cross;
 use pushbench_planar::geometry::{Pose, norm_hypot, sub, to_body, to_world};
 
@@ -38,23 +36,8 @@ pub struct ApproachPlanner<'a> {
     source_clear_px: f64,
     /// Retreat point first (when the pusher starts too close), then roadmap nodes; world px.
     nodes: Vec<Point>,
-    dist: Vec<f64>,
-    prev: Vec<usize>,
+    paths: ShortestPaths,
     source: usize,
-}
-
-#[derive(PartialEq)]
-struct Item(f64, usize);
-impl Eq for Item {}
-impl PartialOrd for Item {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Item {
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
-    }
 }
 
 impl<'a> ApproachPlanner<'a> {
@@ -111,9 +94,6 @@ impl<'a> ApproachPlanner<'a> {
         let source = nodes.len() - 1;
         let ext = shape.geometry.exterior();
         let n = ext.len();
-        let inside = |p: Point| {
-            p[0] >= bounds[0] && p[0] <= bounds[2] && p[1] >= bounds[1] && p[1] <= bounds[3]
-        };
         for i in 0..n {
             let (prev, v, next) = (ext[(i + n - 1) % n], ext[i], ext[(i + 1) % n]);
             let e0 = sub(v, prev);
@@ -130,7 +110,7 @@ impl<'a> ApproachPlanner<'a> {
                 let a = o0 + turn * j as f64 / k;
                 let b = [v[0] + d * a.cos(), v[1] + d * a.sin()];
                 let w = to_world(com_pose, b);
-                if inside(w) && shape.geometry.signed_distance_hypot(b) >= clear_px - 1e-6 {
+                if in_box(w, bounds) && shape.geometry.signed_distance_hypot(b) >= clear_px - 1e-6 {
                     nodes.push(w);
                 }
             }
@@ -141,8 +121,7 @@ impl<'a> ApproachPlanner<'a> {
             clear_px,
             goal_clear_px,
             source_clear_px,
-            dist: vec![f64::INFINITY; nodes.len()],
-            prev: vec![usize::MAX; nodes.len()],
+            paths: ShortestPaths::from_sources(nodes.len(), [(0, 0.0)]),
             nodes,
             source,
         };
@@ -157,48 +136,40 @@ impl<'a> ApproachPlanner<'a> {
             .segment_is_clear(ab, bb, clear_px - 1e-6)
     }
 
+    /// Dijkstra from the pusher: along the retreat chain (nodes `0..=source`, the only way
+    /// on), then over the roadmap.
     fn dijkstra(&mut self, source: usize) {
-        let n = self.nodes.len();
-        self.dist[0] = 0.0;
+        let mut paths = ShortestPaths::from_sources(self.nodes.len(), [(0, 0.0)]);
         for i in 1..=source {
-            self.dist[i] = self.dist[i - 1] + norm_hypot(sub(self.nodes[i], self.nodes[i - 1]));
-            self.prev[i] = i - 1;
+            paths.dist_px[i] =
+                paths.dist_px[i - 1] + norm_hypot(sub(self.nodes[i], self.nodes[i - 1]));
+            paths.prev[i] = i - 1;
         }
-        let mut done = vec![false; n];
-        done[..source].fill(true);
-        let mut heap = BinaryHeap::new();
-        heap.push(Item(self.dist[source], source));
-        while let Some(Item(d, u)) = heap.pop() {
-            if done[u] {
-                continue;
-            }
-            done[u] = true;
-            for (v, _) in done
-                .iter()
-                .enumerate()
-                .skip(source + 1)
-                .filter(|(_, d)| !**d)
-            {
-                let nd = d + norm_hypot(sub(self.nodes[v], self.nodes[u]));
+        let mut settled = vec![false; self.nodes.len()];
+        settled[..source].fill(true);
+        let nodes = &self.nodes;
+        shortest_paths(
+            &mut paths,
+            Some(settled),
+            None,
+            |u, v| norm_hypot(sub(nodes[v], nodes[u])),
+            |u, v| {
                 let clear = if u == source {
                     self.source_clear_px
                 } else {
                     self.clear_px
                 };
-                if nd < self.dist[v] && self.visible_with(self.nodes[u], self.nodes[v], clear) {
-                    self.dist[v] = nd;
-                    self.prev[v] = u;
-                    heap.push(Item(nd, v));
-                }
-            }
-        }
+                self.visible_with(nodes[u], nodes[v], clear)
+            },
+        );
+        self.paths = paths;
     }
 
     /// The best node to leave from for `goal` (world px) and the total length, px.
     fn best_exit(&self, goal: Point) -> Option<(usize, f64)> {
         let mut best: Option<(usize, f64)> = None;
         for u in self.source..self.nodes.len() {
-            let d = self.dist[u];
+            let d = self.paths.dist_px[u];
             if !d.is_finite() {
                 continue;
             }
@@ -223,14 +194,11 @@ impl<'a> ApproachPlanner<'a> {
     /// The shortest collision-free route from the pusher to `goal`: waypoints after the start
     /// (the goal last), world px.
     pub fn path_to(&self, goal: Point) -> Option<Vec<Point>> {
-        let (mut u, _) = self.best_exit(goal)?;
-        let mut rev = vec![goal];
-        while u != 0 && u != usize::MAX {
-            rev.push(self.nodes[u]);
-            u = self.prev[u];
-        }
-        rev.reverse();
-        Some(rev)
+        let (u, _) = self.best_exit(goal)?;
+        let chain = self.paths.chain(u)?;
+        let mut route: Vec<Point> = chain[1..].iter().map(|&k| self.nodes[k]).collect();
+        route.push(goal);
+        Some(route)
     }
 }
 

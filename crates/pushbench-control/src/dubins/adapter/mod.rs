@@ -2,7 +2,7 @@
 //! method of [`super::algorithm`].
 //!
 //! - [`frame`]: the shared block shape in the centre-of-mass frame, the limit surface.
-//! - [`contacts`]: corners a disc can push and the cone of forces each offers (the method's μ prior).
+//! - [`sites`]: corners a disc can push and the cone of forces each offers (the method's μ prior).
 //! - [`identify`]: probing pushes that identify the effective μ online.
 //! - [`approach`]: collision-free routes around the letter to the next contact.
 //! - [`command`]: one-step inverse that realises the method's command (force angle, travel).
@@ -15,11 +15,11 @@ pub mod approach;
 pub mod arena;
 pub mod command;
 pub mod config;
-pub mod contacts;
 pub mod engine;
 pub mod frame;
 pub mod goal;
 pub mod identify;
+pub mod sites;
 
 pub use config::AdapterConfig;
 pub use engine::Adapter;
