@@ -17,12 +17,12 @@ use pushbench_planar::geometry::{
 use pushbench_planar::push_model::Inertia;
 
 use super::approach::{self, MotionLimits};
-use super::contacts::{ContactLibrary, FaceContact};
+use super::face_pushes::{ContactLibrary, FaceContact};
 use super::model::{ModelState, QuasiStaticModel};
 use super::path::{CarPath, CarPose};
 use super::planner::{self, Arena, PlannerConfig};
-use super::shape::BlockShape;
 use super::track::{MAX_HORIZON, Problem, TrackWeights};
+use crate::model::shape::BlockShape;
 
 /// Tunables of the state machine (beyond the planner's).
 #[derive(Debug, Clone, Copy, PartialEq)]
