@@ -1,7 +1,7 @@
 //! The harness of pushbench: the one place that runs episodes.
 //!
-//! Depends on `pushbench-planar`, `pushbench-sim` and `pushbench-control`: it is the one crate
-//! that holds both sides.
+//! Depends on `pushbench-planar`, `pushbench-sim`, `pushbench-control` and `pushbench-arms`: it
+//! is the one crate that holds both sides (a world, planar or an arm's, and a controller).
 //!
 //! Only this crate (and the binary on top of it) sees both the world and a controller. Its
 //! episode runner ([`episode::run_episode`]) resets the world, hands the controller its task
