@@ -41,7 +41,8 @@ pub enum Command {
     Eval(eval::EvalArgs),
     /// Redraw the figures of an `eval --out DIR` run and print its table.
     Report(report::ReportArgs),
-    /// Quick alphabet run on a few letters; appends it to the curriculum history.
+    /// Quick alphabet run on a few letters, on practice seeds (1000000.., never an exam's);
+    /// appends it to the curriculum history.
     Practice(curriculum::PracticeArgs),
     /// Full alphabet run on all 26 letters; appends it to the curriculum history.
     Exam(curriculum::ExamArgs),

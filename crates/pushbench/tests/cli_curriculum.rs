@@ -97,3 +97,79 @@ fn practice_needs_letters() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--letters"));
 }
+
+/// The seed column of a run's `episodes.csv`, with the letter of each row.
+fn seeds_run(dir: &std::path::Path) -> Vec<(String, u64)> {
+    let csv = std::fs::read_to_string(dir.join("episodes.csv")).unwrap();
+    csv.lines()
+        .skip(1)
+        .map(|l| {
+            let cols: Vec<&str> = l.split(',').collect();
+            (cols[1].to_string(), cols[2].parse().unwrap())
+        })
+        .collect()
+}
+
+/// A curriculum must not practise on its exam: practice episodes run on seeds 1000000.., exams
+/// on 0..N-1, and N is capped so the two can never meet.
+#[test]
+fn practice_seeds_are_disjoint_from_exam_seeds() {
+    let dir = scratch("disjoint");
+    let history = dir.join("history.jsonl").display().to_string();
+    let run = |kind: &str, extra: &[&str]| {
+        let out = dir.join(kind);
+        let outs = out.display().to_string();
+        let mut args = vec![kind];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&[
+            "--episodes",
+            "3",
+            "--controller",
+            "hold",
+            "--max-steps",
+            "1",
+            "--history",
+            &history,
+            "--out",
+            &outs,
+            "--video",
+            "none",
+        ]);
+        ok(&args);
+        seeds_run(&out)
+    };
+    let practice = run("practice", &["--letters", "B,Q"]);
+    let exam = run("exam", &[]);
+    let letters = |v: &[(String, u64)]| {
+        let mut l: Vec<String> = v.iter().map(|(l, _)| l.clone()).collect();
+        l.dedup();
+        l
+    };
+    assert_eq!(letters(&practice), ["B", "Q"]);
+    assert_eq!(letters(&exam).len(), 26);
+    for (_, seed) in &practice {
+        assert!(
+            (1_000_000..1_000_003).contains(seed),
+            "practice seed {seed}"
+        );
+    }
+    assert_eq!(practice.len(), 6);
+    for (_, seed) in &exam {
+        assert!(*seed < 3, "exam seed {seed}");
+    }
+    assert_eq!(exam.len(), 78);
+    assert!(
+        practice.iter().all(|p| exam.iter().all(|e| e.1 != p.1)),
+        "no seed in both"
+    );
+    for kind in ["practice", "exam"] {
+        let mut args = vec![kind, "--episodes", "1000001"];
+        if kind == "practice" {
+            args.extend_from_slice(&["--letters", "B"]);
+        }
+        let out = pushbench(&args, None);
+        assert_eq!(out.status.code(), Some(2), "{kind}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("--episodes"));
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

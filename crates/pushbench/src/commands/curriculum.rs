@@ -16,14 +16,22 @@ use crate::figures::history_chart;
 /// Default history file, in the current folder.
 pub const DEFAULT_HISTORY: &str = "pushbench-history.jsonl";
 
+/// First seed of every practice run: practice episodes use seeds `PRACTICE_FIRST_SEED..`,
+/// exams `0..N-1` with N at most this, so a curriculum never practises on exam episodes.
+pub const PRACTICE_FIRST_SEED: u64 = 1_000_000;
+
+/// Most episodes per letter of a practice or exam run (keeps the two seed ranges apart).
+pub const MAX_EPISODES_PER_LETTER: u64 = PRACTICE_FIRST_SEED;
+
 /// Arguments of `pushbench practice`.
 #[derive(Debug, Args)]
 pub struct PracticeArgs {
     /// The letters to practise, comma-separated (e.g. B,C,G).
     #[arg(long, value_parser = LetterList::parse, required = true)]
     pub letters: LetterList,
-    /// Episodes per letter (seeds 0..N-1).
-    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..))]
+    /// Episodes per letter, on seeds 1000000..1000000+N-1: disjoint from every exam's 0..N-1
+    /// (at most 1000000).
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..=MAX_EPISODES_PER_LETTER))]
     pub episodes: u64,
     /// History file to append the run to.
     #[arg(long, default_value = DEFAULT_HISTORY)]
@@ -36,8 +44,8 @@ pub struct PracticeArgs {
 /// Arguments of `pushbench exam`.
 #[derive(Debug, Args)]
 pub struct ExamArgs {
-    /// Episodes per letter (seeds 0..N-1), on all 26 letters.
-    #[arg(long, default_value_t = 25, value_parser = clap::value_parser!(u64).range(1..))]
+    /// Episodes per letter (seeds 0..N-1, at most 1000000), on all 26 letters.
+    #[arg(long, default_value_t = 25, value_parser = clap::value_parser!(u64).range(1..=MAX_EPISODES_PER_LETTER))]
     pub episodes: u64,
     /// History file to append the run to.
     #[arg(long, default_value = DEFAULT_HISTORY)]
@@ -180,11 +188,11 @@ pub fn read(path: &Path) -> anyhow::Result<Vec<Record>> {
 fn run_and_record(
     kind: &str,
     letters: Vec<char>,
-    episodes: u64,
+    seeds: SeedRange,
     history: &Path,
     run: &RunArgs,
 ) -> anyhow::Result<()> {
-    let seeds = SeedRange::first_n(episodes).context("--episodes must be at least 1")?;
+    let episodes = seeds.count();
     let ev = evaluate(
         &Selection {
             letters: Some(letters),
@@ -203,10 +211,12 @@ fn run_and_record(
 
 /// Runs `pushbench practice`.
 pub fn practice(args: &PracticeArgs) -> anyhow::Result<()> {
+    let seeds = SeedRange::starting_at(PRACTICE_FIRST_SEED, args.episodes)
+        .context("--episodes must be at least 1")?;
     run_and_record(
         "practice",
         args.letters.0.clone(),
-        args.episodes,
+        seeds,
         &args.history,
         &args.run,
     )
@@ -214,13 +224,8 @@ pub fn practice(args: &PracticeArgs) -> anyhow::Result<()> {
 
 /// Runs `pushbench exam`.
 pub fn exam(args: &ExamArgs) -> anyhow::Result<()> {
-    run_and_record(
-        "exam",
-        all_letters(),
-        args.episodes,
-        &args.history,
-        &args.run,
-    )
+    let seeds = SeedRange::first_n(args.episodes).context("--episodes must be at least 1")?;
+    run_and_record("exam", all_letters(), seeds, &args.history, &args.run)
 }
 
 /// Runs `pushbench history`: lists the runs, and plots them with `--plot`.

@@ -47,7 +47,13 @@ impl SeedRange {
 
     /// The first `n` seeds from 0: `0..n-1`.
     pub fn first_n(n: u64) -> Option<SeedRange> {
-        n.checked_sub(1).map(|last| SeedRange { first: 0, last })
+        SeedRange::starting_at(0, n)
+    }
+
+    /// `n` seeds from `first`: `first..first+n-1` (None if `n` is 0 or the end overflows).
+    pub fn starting_at(first: u64, n: u64) -> Option<SeedRange> {
+        let last = first.checked_add(n.checked_sub(1)?)?;
+        Some(SeedRange { first, last })
     }
 }
 
@@ -121,10 +127,9 @@ pub fn episodes(letters: Option<&[char]>, seeds: SeedRange) -> Vec<EpisodeKey> {
     keys
 }
 
-#[cfg(test)]
 impl SeedRange {
     /// The number of seeds.
-    fn count(&self) -> u64 {
+    pub fn count(&self) -> u64 {
         self.last - self.first + 1
     }
 }
