@@ -100,6 +100,71 @@ fn results_do_not_depend_on_jobs() {
     assert_eq!(one["config"]["max_steps"], 720);
 }
 
+/// One run of `pushbench ARGS --jobs JOBS --out DIR`: the deterministic part of its summary,
+/// its episodes.csv rows without the wall time, and its final_states.json.
+fn run_with_jobs(
+    args: &[&str],
+    jobs: &str,
+    dir: &std::path::Path,
+) -> (serde_json::Value, Vec<String>, String) {
+    let out = dir.join(format!("jobs{jobs}"));
+    let outs = out.display().to_string();
+    let s = summary(&[args, &["--jobs", jobs, "--out", &outs, "--video", "none"]].concat());
+    let csv = std::fs::read_to_string(out.join("episodes.csv")).unwrap();
+    let rows = csv
+        .lines()
+        .map(|l| l.rsplit_once(',').unwrap().0.to_string())
+        .collect();
+    let states = std::fs::read_to_string(out.join("final_states.json")).unwrap();
+    (deterministic(&s), rows, states)
+}
+
+/// Workers reuse one controller across episodes, so a controller that keeps state from one
+/// episode into the next would give different per-episode results when `--jobs` changes
+/// which worker runs which episode: `contact`, `mpc` and a vision run (the perception keeps
+/// its own state) each give identical episodes, summaries and final states at 1 and 2 jobs.
+#[test]
+fn stateful_controllers_do_not_depend_on_jobs() {
+    let runs: [&[&str]; 3] = [
+        &["eval", "--controller", "contact", "--seeds", "0..5"],
+        &[
+            "eval",
+            "--task",
+            "alphabet",
+            "--letters",
+            "C,J",
+            "--controller",
+            "mpc",
+            "--seeds",
+            "0..1",
+        ],
+        &[
+            "eval",
+            "--controller",
+            "contact",
+            "--obs",
+            "vision",
+            "--seeds",
+            "0..3",
+        ],
+    ];
+    for (i, args) in runs.iter().enumerate() {
+        let dir = scratch(&format!("jobs{i}"));
+        let one = run_with_jobs(args, "1", &dir);
+        let two = run_with_jobs(args, "2", &dir);
+        assert_eq!(one.0, two.0, "{args:?}: summary");
+        assert_eq!(one.1, two.1, "{args:?}: episodes");
+        assert_eq!(one.2, two.2, "{args:?}: final states");
+        let successes = one.1.iter().filter(|r| r.contains(",true,")).count();
+        assert!(
+            successes >= 2,
+            "{args:?}: the episodes run to success: {:?}",
+            one.1
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
+
 #[test]
 fn table_has_the_paper_columns() {
     let text = ok(&["eval", "--controller", "hold", "--seeds", "5"]);
@@ -198,35 +263,72 @@ fn out_writes_parseable_files_figures_and_videos() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-#[test]
-fn videos_of_failures_only_skip_nothing_and_all_mode_records_all() {
-    let dir = scratch("videos");
-    let outs = dir.display().to_string();
-    ok(&[
-        "eval",
-        "--task",
-        "alphabet",
-        "--letters",
-        "I",
-        "--controller",
-        "hold",
-        "--seeds",
-        "0..1",
-        "--max-steps",
-        "3",
-        "--out",
-        &outs,
-        "--video",
-        "all",
-        "--video-size",
-        "64",
-    ]);
+/// GIF names in `dir/videos`, sorted.
+fn videos(dir: &std::path::Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir.join("videos"))
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
+        .map(|d| {
+            d.map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default();
     names.sort();
-    assert_eq!(names, ["alphabet_I_seed000.gif", "alphabet_I_seed001.gif"]);
+    names
+}
+
+/// `--video failures` writes a GIF for every failed episode and none for the successes;
+/// `--video all` writes one for every episode. `contact` with a 40-step limit on seeds 0..5
+/// succeeds on some seeds and times out on others, so both kinds are in the run.
+#[test]
+fn videos_of_failures_only_record_exactly_the_failures_and_all_mode_records_all() {
+    let dir = scratch("videos");
+    let run = |mode: &str| {
+        let out = dir.join(mode);
+        let outs = out.display().to_string();
+        ok(&[
+            "eval",
+            "--controller",
+            "contact",
+            "--seeds",
+            "0..5",
+            "--max-steps",
+            "40",
+            "--out",
+            &outs,
+            "--video",
+            mode,
+            "--video-size",
+            "64",
+        ]);
+        let csv = std::fs::read_to_string(out.join("episodes.csv")).unwrap();
+        let failed: Vec<String> = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .filter(|c| c[3] == "false")
+            .map(|c| format!("push-t_seed{:03}.gif", c[2].parse::<u64>().unwrap()))
+            .collect();
+        (failed, videos(&out))
+    };
+    let (failed, written) = run("failures");
+    assert!(
+        !failed.is_empty() && failed.len() < 6,
+        "the run mixes successes and failures: {failed:?}"
+    );
+    assert_eq!(
+        written, failed,
+        "a GIF for each failure, none for the successes"
+    );
+    let (failed_all, written) = run("all");
+    assert_eq!(
+        failed_all, failed,
+        "the video mode does not change the episodes"
+    );
+    let every: Vec<String> = (0..6).map(|s| format!("push-t_seed{s:03}.gif")).collect();
+    assert_eq!(written, every);
+    for name in &every {
+        let gif = std::fs::read(dir.join("all").join("videos").join(name)).unwrap();
+        assert_eq!(&gif[..6], b"GIF89a", "{name}");
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
