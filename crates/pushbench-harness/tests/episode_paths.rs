@@ -4,7 +4,7 @@
 
 use pushbench_control::{Action, ControlError, Controller, Observation};
 use pushbench_harness::{
-    EpisodeKey, EpisodeOptions, Failure, Moment, StepHook, Transition, run_episode,
+    EpisodeKey, EpisodeOptions, Failure, Moment, StepHook, Transition, World, run_episode,
 };
 use pushbench_sim::env::{Env, EnvConfig, Task};
 use pushbench_sim::rng::NumpyRng;
@@ -34,7 +34,7 @@ impl Controller for Replay {
 struct Transitions(Vec<Transition>);
 
 impl StepHook for Transitions {
-    fn observe(&mut self, _env: &mut Env, moment: &Moment<'_>) {
+    fn observe(&mut self, _world: &mut World, moment: &Moment<'_>) {
         self.0.extend(moment.transition);
     }
 }
