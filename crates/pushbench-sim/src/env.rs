@@ -20,6 +20,10 @@ pub use pushbench_planar::constants::{ARENA, WALL_INNER};
 /// Largest accepted |action coordinate|, px: far beyond the arena, small enough that
 /// Chipmunk never sees a non-finite velocity (its debug build aborts on one).
 pub const ACTION_LIMIT_PX: f64 = 1.0e6;
+/// How far a point of the block's footprint may lie beyond a wall's inner face before the
+/// block counts as escaped, px: a block pressed against a wall sinks into it a little
+/// (Chipmunk's contacts are soft against a kinematic pusher), one pushed through it much more.
+pub const ESCAPE_TOLERANCE_PX: f64 = 2.0;
 /// Margin kept between a randomized goal's outline and the walls' inner faces, px: room for
 /// the pusher (diameter 30 px) to get behind the block.
 pub const RANDOM_GOAL_MARGIN_PX: f64 = 40.0;
@@ -65,8 +69,10 @@ pub struct Info {
     pub is_success: bool,
     /// Pushes so far, counted by the simulator's Schmitt trigger.
     pub pushes: u32,
-    /// True once the block's centre of gravity has left the walls (a kinematic pusher can
-    /// squeeze it through a wall in gym_pusht too).
+    /// True once any point of the block's footprint has been more than
+    /// [`ESCAPE_TOLERANCE_PX`] beyond a wall's inner face ([`footprint_escaped`]); stays true
+    /// for the episode. gym_pusht's kinematic pusher can squeeze the block through a wall,
+    /// and pushbench reproduces that physics: the flag says when it happened.
     pub escaped: bool,
 }
 
@@ -210,7 +216,6 @@ impl Env {
         self.n_contacts = self.world.contact_points().div_ceil(1000);
         self.coverage_pose = None;
         self.refresh_coverage();
-        self.update_escape();
     }
 
     fn set_goal(&mut self, goal: [f64; 3]) {
@@ -219,7 +224,8 @@ impl Env {
         self.goal_area = pieces_area(&self.goal_pieces);
     }
 
-    /// Recomputes the coverage unless the block has not moved since it was computed.
+    /// Recomputes the coverage and the escape flag unless the block has not moved since they
+    /// were computed (both are functions of the block pose alone).
     ///
     /// Exact: the block's world pieces come from its Chipmunk transform, which is a function
     /// of its angle and origin alone (`cpBodyGetPosition` is the transform's translation),
@@ -227,23 +233,15 @@ impl Env {
     fn refresh_coverage(&mut self) {
         let pose = self.world.block_pose().map(f64::to_bits);
         if self.coverage_pose != Some(pose) {
-            self.coverage = self.compute_coverage();
+            let pieces = self.world.block_world_pieces();
+            self.coverage = overlap_area(&self.goal_pieces, &pieces) / self.goal_area;
+            self.escaped |= footprint_escaped(&pieces);
             self.coverage_pose = Some(pose);
         }
     }
 
     fn compute_coverage(&self) -> f64 {
         overlap_area(&self.goal_pieces, &self.world.block_world_pieces()) / self.goal_area
-    }
-
-    fn update_escape(&mut self) {
-        let c = self
-            .world
-            .block_local_to_world(self.block.center_of_gravity);
-        let outside = c
-            .iter()
-            .any(|v| !(WALL_INNER[0] - 2.0..=WALL_INNER[1] + 2.0).contains(v));
-        self.escaped |= outside;
     }
 
     /// One control step toward the target `action` (px), as gym_pusht's `step`.
@@ -257,7 +255,6 @@ impl Env {
         self.n_contacts = self.world.contact_points().div_ceil(1000);
         self.refresh_coverage();
         self.pushes.update(self.surface_gap());
-        self.update_escape();
         let task = self.config.task;
         let terminated = task.is_success(self.coverage);
         let truncated = self.config.max_steps.is_some_and(|m| self.steps >= m);
@@ -373,6 +370,19 @@ impl Env {
     pub fn world(&self) -> &World {
         &self.world
     }
+}
+
+/// Whether a footprint (its convex pieces in world coordinates, px) has a point more than
+/// [`ESCAPE_TOLERANCE_PX`] beyond a wall's inner face ([`WALL_INNER`]: 7 px and 504 px on
+/// both axes), i.e. outside [5, 506]² px. Checking the vertices is exact: a polygon's extreme
+/// along an axis is at a vertex. A non-finite vertex counts as escaped.
+pub fn footprint_escaped(pieces: &[Vec<Point>]) -> bool {
+    let range = WALL_INNER[0] - ESCAPE_TOLERANCE_PX..=WALL_INNER[1] + ESCAPE_TOLERANCE_PX;
+    pieces
+        .iter()
+        .flatten()
+        .flatten()
+        .any(|v| !range.contains(v))
 }
 
 /// Rejects actions Chipmunk cannot take: non-finite or beyond [`ACTION_LIMIT_PX`].

@@ -144,13 +144,18 @@ fn same_seed_and_actions_give_identical_episodes() {
 fn ten_thousand_step_soaks_end_where_gym_pusht_ends() {
     let data = load("soaks.json");
     let mut env = raw_env();
+    let mut footprint_only = 0;
     for soak in data["soaks"].as_array().unwrap() {
         let seed = soak["seed"].as_u64().unwrap();
         env.reset(Some(seed));
         let mut rng = pushbench_sim::rng::NumpyRng::from_seed(u128::from(1000 + seed));
-        for _ in 0..10_000 {
+        let mut escaped_at = None;
+        for i in 0..10_000u64 {
             let a = [rng.uniform(0.0, 512.0), rng.uniform(0.0, 512.0)];
-            env.step(a).unwrap();
+            let step = env.step(a).unwrap();
+            if step.info.escaped && escaped_at.is_none() {
+                escaped_at = Some(i);
+            }
         }
         let pose = env.world().block_pose();
         assert_eq!(
@@ -158,12 +163,105 @@ fn ten_thousand_step_soaks_end_where_gym_pusht_ends() {
             fs(&soak["final"]),
             "soak seed {seed}"
         );
+        // The fixture's escape step is gym_pusht's footprint (its shapes' vertices placed by
+        // pymunk) against the same 2 px tolerance: the first step flagged must be that one.
         assert_eq!(
-            env.escaped(),
-            !soak["escaped_at"].is_null(),
-            "soak seed {seed}: escape flag"
+            escaped_at,
+            soak["escaped_at"].as_u64(),
+            "soak seed {seed}: first escaped step"
         );
+        assert_eq!(env.escaped(), escaped_at.is_some(), "soak seed {seed}");
+        footprint_only +=
+            u32::from(soak["escaped_at"].is_u64() && soak["cog_escaped_at"].is_null());
     }
+    // The fixture holds soaks whose centre of gravity never left while part of the block did:
+    // the cases a centre-of-gravity test misses.
+    assert!(footprint_only > 0, "no soak distinguishes the definitions");
+}
+
+#[test]
+fn a_block_partly_through_a_wall_is_escaped_though_its_centre_of_gravity_is_inside() {
+    // Issue 15's case: the T at angle π/2 with its origin at x ≈ 538 has its top bar
+    // (x ∈ [508, 538]) beyond the right wall's inner face (504) while its centre of gravity
+    // (45 px along the stem: x ≈ 493) is inside. reset_to_state turns the block about its
+    // centre of gravity (gym_pusht's legacy order), so the state names x = 493.
+    let mut env = raw_env();
+    let (obs, info) = env
+        .reset_to_state(
+            [100.0, 100.0, 493.0, 256.0, std::f64::consts::FRAC_PI_2],
+            Some(0),
+        )
+        .unwrap();
+    let cog = env
+        .world()
+        .block_local_to_world(env.block().center_of_gravity);
+    assert!(cog[0] < 504.0, "centre of gravity inside: {cog:?}");
+    assert!(obs[2] > 530.0, "the top bar is through the wall: {obs:?}");
+    assert!(
+        info.escaped,
+        "top bar beyond the right wall must be flagged"
+    );
+    let step = env.step([100.0, 100.0]).unwrap();
+    assert!(step.info.escaped, "the flag stays for the episode");
+}
+
+#[test]
+fn the_escape_tolerance_is_two_px_beyond_a_wall_inner_face() {
+    use pushbench_sim::env::{ESCAPE_TOLERANCE_PX, WALL_INNER, footprint_escaped};
+    assert_eq!(ESCAPE_TOLERANCE_PX, 2.0);
+    let square = |x0: f64, y0: f64, side: f64| {
+        vec![vec![
+            [x0, y0],
+            [x0 + side, y0],
+            [x0 + side, y0 + side],
+            [x0, y0 + side],
+        ]]
+    };
+    // Inside, and touching each face up to exactly 2 px beyond it: not escaped.
+    assert!(!footprint_escaped(&square(100.0, 100.0, 50.0)));
+    assert!(!footprint_escaped(&square(
+        WALL_INNER[1] + 2.0 - 50.0,
+        100.0,
+        50.0
+    )));
+    assert!(!footprint_escaped(&square(
+        WALL_INNER[0] - 2.0,
+        100.0,
+        50.0
+    )));
+    assert!(!footprint_escaped(&square(
+        100.0,
+        WALL_INNER[0] - 2.0,
+        50.0
+    )));
+    assert!(!footprint_escaped(&square(
+        100.0,
+        WALL_INNER[1] + 2.0 - 50.0,
+        50.0
+    )));
+    // One vertex a hair more than 2 px beyond any face: escaped.
+    let eps = 1e-9;
+    assert!(footprint_escaped(&square(
+        WALL_INNER[1] + 2.0 + eps - 50.0,
+        100.0,
+        50.0
+    )));
+    assert!(footprint_escaped(&square(
+        WALL_INNER[0] - 2.0 - eps,
+        100.0,
+        50.0
+    )));
+    assert!(footprint_escaped(&square(
+        100.0,
+        WALL_INNER[0] - 2.0 - eps,
+        50.0
+    )));
+    assert!(footprint_escaped(&square(
+        100.0,
+        WALL_INNER[1] + 2.0 + eps - 50.0,
+        50.0
+    )));
+    assert!(footprint_escaped(&[vec![[f64::NAN, 100.0]]]));
 }
 
 #[test]

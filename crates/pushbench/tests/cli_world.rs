@@ -3,6 +3,9 @@
 use std::io::Write;
 use std::process::{Command, Output, Stdio};
 
+mod common;
+use common::json_lines;
+
 fn pushbench(args: &[&str], stdin: Option<&str>) -> Output {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_pushbench"));
     cmd.args(args)
@@ -45,16 +48,7 @@ fn rollout_replays_a_gym_pusht_trajectory_exactly() {
         ],
         Some(&actions),
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let lines: Vec<serde_json::Value> = String::from_utf8(out.stdout)
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    let lines = json_lines(out);
     assert_eq!(lines[0]["step"], 0);
     assert_eq!(lines[0]["obs"], traj["start"]["obs"]);
     assert_eq!(lines[0]["success"], false);
@@ -221,18 +215,22 @@ fn spec_prints_the_design_keys() {
     assert_eq!(spec["pd_gains"], serde_json::json!([100.0, 20.0]));
 }
 
-#[test]
-fn soak_reports_finite_run() {
-    let out = pushbench(
-        &["soak", "--steps", "3000", "--episode-steps", "1000"],
-        None,
-    );
+/// Runs `pushbench soak ARGS`, asserts success and returns its report.
+fn soak(args: &[&str]) -> serde_json::Value {
+    let mut a = vec!["soak"];
+    a.extend_from_slice(args);
+    let out = pushbench(&a, None);
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn soak_reports_finite_run() {
+    let r = soak(&["--steps", "3000", "--episode-steps", "1000"]);
     assert_eq!(r["steps"], 3000);
     assert_eq!(r["episodes"], 3);
     assert_eq!(r["non_finite_steps"], 0);
@@ -304,4 +302,39 @@ fn render_writes_pngs_of_the_requested_size() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("writing"));
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn rollout_flags_a_t_whose_top_bar_is_through_the_right_wall() {
+    // Issue 15's end state: origin x ≈ 538, angle ≈ π/2, the top bar beyond the right wall,
+    // the stem (and the centre of gravity) inside. Every line must say escaped.
+    let out = pushbench(
+        &[
+            "rollout",
+            "--task",
+            "push-t",
+            "--state",
+            "100,100,493,256,1.5707963267948966",
+            "--actions",
+            "-",
+        ],
+        Some("[[100,100],[100,100]]"),
+    );
+    let lines = json_lines(out);
+    assert_eq!(lines.len(), 3);
+    for l in &lines {
+        let obs = l["obs"].as_array().unwrap();
+        assert!(obs[2].as_f64().unwrap() > 530.0, "{l}");
+        assert_eq!(l["escaped"], true, "{l}");
+    }
+}
+
+#[test]
+fn soak_counts_blocks_partly_through_a_wall() {
+    // Uniform random pushes drive the T more than 2 px into a wall early in every 10,000-step
+    // soak (gym_pusht does the same: fixtures/soaks.json), though its centre of gravity
+    // never leaves: both episodes count.
+    let r = soak(&["--steps", "20000", "--episode-steps", "10000"]);
+    assert_eq!(r["episodes"], 2);
+    assert_eq!(r["escaped_episodes"], 2);
 }

@@ -24,6 +24,21 @@ pub fn pushbench(args: &[&str], stdin: Option<&str>) -> Output {
     child.wait_with_output().unwrap()
 }
 
+/// The JSON lines a successful run printed (asserts it succeeded).
+pub fn json_lines(out: Output) -> Vec<serde_json::Value> {
+    assert!(
+        out.status.success(),
+        "exit {:?}: {}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
 /// Runs `pushbench ARGS`, asserts success and returns stdout.
 pub fn ok(args: &[&str]) -> String {
     let out = pushbench(args, None);
