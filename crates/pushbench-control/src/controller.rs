@@ -58,9 +58,13 @@ pub enum ControlError {
     /// The controller was given an observation kind it does not take.
     #[error("this controller does not take {0} observations")]
     WrongObservation(&'static str),
-    /// `act` before `reset`.
-    #[error("act called before reset")]
+    /// `act` with no episode: before any reset, or after a reset that failed (a failed
+    /// reset clears the previous episode, so the old goal and shape are never played).
+    #[error("no episode: act called before a successful reset")]
     NotReset,
+    /// The task specification fails [`TaskSpec::validate`] (the message names the field).
+    #[error("{0}")]
+    InvalidSpec(String),
     /// The spec lacks something this controller needs (e.g. geometry under `blind`).
     #[error("the task specification lacks {0}")]
     MissingSpec(&'static str),
@@ -75,9 +79,36 @@ pub enum ControlError {
     Invalid(String),
 }
 
+/// [`TaskSpec::validate`] as a controller error: every controller's `reset` clears its
+/// previous episode, then calls this before building anything from the spec.
+pub fn check_spec(spec: &TaskSpec) -> Result<(), ControlError> {
+    spec.validate()
+        .map_err(|e| ControlError::InvalidSpec(e.to_string()))
+}
+
+/// Largest |value| of a state observation a controller takes, px (and rad for the angle):
+/// the environment's own bound on states (`reset_to_state`) and actions. Beyond it a
+/// controller's twin would hand Chipmunk a non-finite velocity (its debug build aborts).
+pub const STATE_LIMIT: f64 = 1.0e6;
+
+/// Checks a state observation: five finite values within ±[`STATE_LIMIT`].
+pub fn check_state(state: &[f64; 5]) -> Result<(), ControlError> {
+    if state
+        .iter()
+        .all(|v| v.is_finite() && v.abs() <= STATE_LIMIT)
+    {
+        Ok(())
+    } else {
+        Err(ControlError::Invalid(format!(
+            "state observation must be finite and within ±{STATE_LIMIT}, got {state:?}"
+        )))
+    }
+}
+
 /// A procedural controller: `reset` once per episode, then `act` once per control step.
 pub trait Controller: Send {
-    /// Starts an episode with the (redacted) task specification.
+    /// Starts an episode with the (redacted) task specification. On error the controller
+    /// holds no episode: `act` answers [`ControlError::NotReset`] until a reset succeeds.
     fn reset(&mut self, spec: &TaskSpec) -> Result<(), ControlError>;
     /// The next pusher target for this observation.
     fn act(&mut self, obs: &Observation) -> Result<Action, ControlError>;

@@ -9,7 +9,7 @@
 //! a run.
 
 use std::collections::VecDeque;
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{BufRead, BufReader, Write};
 use std::os::unix::process::CommandExt;
 use std::process::{Child, ChildStdin, Command, Stdio};
 use std::sync::mpsc::{Receiver, RecvTimeoutError, channel};
@@ -24,8 +24,6 @@ use crate::protocol::{self, Reply};
 
 /// Default time an external controller gets for one reply, ms.
 pub const DEFAULT_TIMEOUT_MS: u64 = 5000;
-/// Longest reply line accepted, bytes (a runaway writer cannot exhaust memory).
-const MAX_LINE_BYTES: u64 = 16 << 20;
 /// Lines of the process's stderr kept to explain a crash.
 const STDERR_TAIL_LINES: usize = 8;
 /// How long to wait for an exit status after the process closed its stdout, ms.
@@ -39,6 +37,8 @@ pub struct ExternalController {
     obs: ObsKind,
     timeout: Duration,
     process: Option<Process>,
+    /// The process accepted the last reset (else `act` has no episode to play).
+    episode: bool,
 }
 
 impl std::fmt::Debug for ExternalController {
@@ -74,6 +74,7 @@ impl ExternalController {
             obs,
             timeout,
             process: None,
+            episode: false,
         })
     }
 
@@ -103,6 +104,8 @@ impl ExternalController {
 
 impl Controller for ExternalController {
     fn reset(&mut self, spec: &TaskSpec) -> Result<(), ControlError> {
+        self.episode = false;
+        crate::controller::check_spec(spec)?;
         if self.process.as_mut().is_some_and(|p| !p.alive()) {
             self.process = None;
         }
@@ -110,7 +113,10 @@ impl Controller for ExternalController {
             self.process = Some(Process::spawn(&self.command)?);
         }
         match self.exchange(&protocol::reset_line(spec, self.obs))? {
-            Reply::Ok => Ok(()),
+            Reply::Ok => {
+                self.episode = true;
+                Ok(())
+            }
             Reply::Error(e) => Err(ControlError::External(format!("reset refused: {e}"))),
             Reply::Action(a) => {
                 self.kill();
@@ -122,6 +128,9 @@ impl Controller for ExternalController {
     }
 
     fn act(&mut self, obs: &Observation) -> Result<Action, ControlError> {
+        if !self.episode {
+            return Err(ControlError::NotReset);
+        }
         let line = match (obs, self.obs) {
             (Observation::State(s), ObsKind::State) => protocol::obs_line(s),
             (Observation::Pixels(img), ObsKind::Vision) => {
@@ -181,15 +190,13 @@ impl Process {
         thread::spawn(move || {
             let mut reader = BufReader::new(stdout);
             loop {
-                let mut buf = Vec::new();
-                match (&mut reader)
-                    .take(MAX_LINE_BYTES)
-                    .read_until(b'\n', &mut buf)
-                {
-                    Ok(0) => break,
-                    Ok(_) => {
-                        let line = String::from_utf8_lossy(&buf).into_owned();
-                        if tx.send(Ok(line)).is_err() {
+                // Capped at protocol::MAX_LINE_BYTES; an over-long or non-UTF-8 reply is an
+                // error of its own (the process is then killed by `exchange`).
+                match protocol::read_line(&mut reader, protocol::MAX_LINE_BYTES) {
+                    Ok(None) => break,
+                    Ok(Some(line)) => {
+                        let line = line.map_err(|e| std::io::Error::other(format!("reply {e}")));
+                        if tx.send(line).is_err() {
                             break;
                         }
                     }

@@ -8,6 +8,11 @@
 //!   "obs": "state" | "vision", "spec": {...}}}` → `{"ok": true}`
 //! - `{"obs": [ax, ay, bx, by, theta]}` or `{"pixels": "<base64 PNG>"}` → `{"action": [x, y]}`
 //! - anything malformed → `{"error": "what was wrong"}`
+//!
+//! Lines are read as raw bytes by [`read_line`], at most [`MAX_LINE_BYTES`] each, on both
+//! sides: a line that is longer, or not UTF-8, is an error for that line only.
+
+use std::io::BufRead;
 
 use base64::Engine;
 use pushbench_sim::render::Rgb8Image;
@@ -22,6 +27,67 @@ use crate::controller::{Action, ObsKind};
 #[derive(Debug, Error, Clone, PartialEq)]
 #[error("{0}")]
 pub struct ProtocolError(pub String);
+
+/// Longest line either side accepts, bytes (16 MiB, newline excluded): a runaway writer
+/// cannot exhaust the reader's memory, and a 680 × 680 frame as base64 PNG fits many times.
+pub const MAX_LINE_BYTES: usize = 16 << 20;
+
+/// Reads one line of raw bytes (without its `\n` or `\r\n`) from `reader`, keeping at most
+/// `max_bytes` of it: `Ok(None)` at end of input; `Ok(Some(Err(..)))` for a line longer than
+/// `max_bytes` (the rest of it is read and discarded, so the next call starts on the next
+/// line) or one that is not UTF-8. Only I/O failures are `Err`.
+pub fn read_line(
+    reader: &mut impl BufRead,
+    max_bytes: usize,
+) -> std::io::Result<Option<Result<String, ProtocolError>>> {
+    let mut buf = Vec::new();
+    let mut read_any = false;
+    let mut too_long = false;
+    loop {
+        let avail = match reader.fill_buf() {
+            Ok(b) => b,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+        };
+        if avail.is_empty() {
+            break;
+        }
+        read_any = true;
+        let newline = avail.iter().position(|&b| b == b'\n');
+        let take = newline.map_or(avail.len(), |i| i + 1);
+        let content = &avail[..newline.unwrap_or(take)];
+        if !too_long {
+            if buf.len() + content.len() > max_bytes + 1 {
+                // One extra byte may be the `\r` of a `\r\n`: judged once the line is whole.
+                too_long = true;
+                buf = Vec::new();
+            } else {
+                buf.extend_from_slice(content);
+            }
+        }
+        reader.consume(take);
+        if newline.is_some() {
+            break;
+        }
+    }
+    if !read_any {
+        return Ok(None);
+    }
+    if buf.last() == Some(&b'\r') {
+        buf.pop();
+    }
+    if too_long || buf.len() > max_bytes {
+        return Ok(Some(Err(err(format!(
+            "line longer than {max_bytes} bytes"
+        )))));
+    }
+    Ok(Some(String::from_utf8(buf).map_err(|e| {
+        err(format!(
+            "line is not UTF-8 (invalid byte at offset {})",
+            e.utf8_error().valid_up_to()
+        ))
+    })))
+}
 
 fn err(msg: impl Into<String>) -> ProtocolError {
     ProtocolError(msg.into())
@@ -115,7 +181,11 @@ pub fn parse_request(line: &str) -> Result<Request, ProtocolError> {
             }
             Ok(Request::Reset(Box::new(reset)))
         }
-        "obs" => Ok(Request::Obs(finite_array::<5>(&value, "obs")?)),
+        "obs" => {
+            let state = finite_array::<5>(&value, "obs")?;
+            crate::controller::check_state(&state).map_err(|e| err(e.to_string()))?;
+            Ok(Request::Obs(state))
+        }
         "pixels" => {
             let b64 = value
                 .as_str()
@@ -257,6 +327,8 @@ mod tests {
             "{}",
             r#"{"obs": [1, 2, 3]}"#,
             r#"{"obs": [1, 2, 3, 4, "x"]}"#,
+            r#"{"obs": [-1e308, 1, 2, 3, 4]}"#,
+            r#"{"obs": [1, 2, 3, 4, 1000000.5]}"#,
             r#"{"obs": [1, 2, 3, 4, 5], "reset": {}}"#,
             r#"{"pixels": "!!!"}"#,
             r#"{"pixels": "aGVsbG8="}"#,
@@ -266,6 +338,42 @@ mod tests {
         ] {
             assert!(parse_request(bad).is_err(), "{bad:?} parsed");
         }
+    }
+
+    /// Every line `read_line` yields from `input` with a cap of `max` bytes.
+    fn lines(input: &[u8], max: usize) -> Vec<Result<String, ProtocolError>> {
+        // A 3-byte buffer makes lines span several fills.
+        let mut r = std::io::BufReader::with_capacity(3, input);
+        std::iter::from_fn(|| read_line(&mut r, max).unwrap()).collect()
+    }
+
+    #[test]
+    fn lines_are_read_as_bytes_with_a_cap() {
+        let ok = |s: &str| Ok(s.to_string());
+        assert_eq!(lines(b"", 8), vec![]);
+        assert_eq!(lines(b"ab\ncd", 8), vec![ok("ab"), ok("cd")]);
+        assert_eq!(lines(b"ab\r\n\n", 8), vec![ok("ab"), ok("")]);
+        // Exactly at the cap (with or without \r), then one byte over.
+        assert_eq!(lines(b"12345678\n", 8), vec![ok("12345678")]);
+        assert_eq!(lines(b"12345678\r\nx", 8), vec![ok("12345678"), ok("x")]);
+        let got = lines(b"123456789\nnext\n0123456789abcdef", 8);
+        assert_eq!(got.len(), 3);
+        assert!(
+            got[0]
+                .as_ref()
+                .unwrap_err()
+                .0
+                .contains("longer than 8 bytes")
+        );
+        assert_eq!(got[1], ok("next"));
+        assert!(got[2].is_err(), "an over-long last line without newline");
+        let got = lines(b"a\xff\xfeb\n{}\n", 8);
+        assert!(
+            got[0].as_ref().unwrap_err().0.contains("not UTF-8"),
+            "{got:?}"
+        );
+        assert_eq!(got[1], ok("{}"));
+        assert_eq!(MAX_LINE_BYTES, 16 * 1024 * 1024);
     }
 
     #[test]

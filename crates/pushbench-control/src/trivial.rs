@@ -32,8 +32,10 @@ impl Hold {
 }
 
 impl Controller for Hold {
-    fn reset(&mut self, _spec: &TaskSpec) -> Result<(), ControlError> {
+    fn reset(&mut self, spec: &TaskSpec) -> Result<(), ControlError> {
         self.target = None;
+        self.reset = false;
+        crate::controller::check_spec(spec)?;
         self.reset = true;
         Ok(())
     }
@@ -96,8 +98,10 @@ impl Random {
 
 impl Controller for Random {
     fn reset(&mut self, spec: &TaskSpec) -> Result<(), ControlError> {
-        self.arena = Some(spec.arena);
+        self.arena = None;
         self.rng = None;
+        crate::controller::check_spec(spec)?;
+        self.arena = Some(spec.arena);
         Ok(())
     }
 

@@ -80,14 +80,17 @@ impl VisionController {
 
 impl Controller for VisionController {
     fn reset(&mut self, spec: &TaskSpec) -> Result<(), ControlError> {
-        self.perception.reset(spec)?;
-        self.spec = Some(spec.clone());
+        // Forget the previous episode first: a reset that fails leaves none behind.
+        self.spec = None;
         self.last = None;
         self.inner_ready = false;
+        crate::controller::check_spec(spec)?;
+        self.perception.reset(spec)?;
         if spec.shape.is_some() {
             self.inner.reset(spec)?;
             self.inner_ready = true;
         }
+        self.spec = Some(spec.clone());
         Ok(())
     }
 

@@ -123,6 +123,10 @@ fn bad_observations_are_errors() {
     assert!(matches!(ctrl.act(&nan), Err(ControlError::Invalid(_))));
     let inf = Observation::State([100.0, 100.0, f64::INFINITY, 256.0, 0.0]);
     assert!(matches!(ctrl.act(&inf), Err(ControlError::Invalid(_))));
+    // Finite but huge (found by the protocol fuzz): the twin would hand Chipmunk an
+    // infinite velocity, which aborts the process.
+    let huge = Observation::State([-1e308, -1e308, 1.8e19, 1e308, 5826.6]);
+    assert!(matches!(ctrl.act(&huge), Err(ControlError::Invalid(_))));
     let pixels = Observation::Pixels(Rgb8Image {
         width: 2,
         height: 2,

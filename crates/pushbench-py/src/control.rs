@@ -20,7 +20,7 @@ pub fn controller_names() -> Vec<&'static str> {
 pub fn parse_spec(json: &str) -> PyResult<TaskSpec> {
     let spec: TaskSpec = serde_json::from_str(json)
         .map_err(|e| PyValueError::new_err(format!("invalid task specification: {e}")))?;
-    spec.task().map_err(sim_err)?;
+    spec.validate().map_err(sim_err)?;
     Ok(spec)
 }
 
@@ -41,10 +41,15 @@ pub struct NativeController {
     obs: ObsKind,
     inner: std::sync::Mutex<Box<dyn Controller>>,
     spec: TaskSpec,
+    /// The last reset succeeded (a failed one leaves no episode to play).
+    ready: bool,
 }
 
 impl NativeController {
     fn act_on(&self, py: Python<'_>, obs: Observation) -> PyResult<(f64, f64)> {
+        if !self.ready {
+            return Err(control_err(ControlError::NotReset));
+        }
         let mut inner = self.inner.lock().unwrap_or_else(|p| p.into_inner());
         let ctl: &mut Box<dyn Controller> = &mut inner;
         // Controllers may plan for a while (MPC): let other Python threads run.
@@ -78,17 +83,21 @@ impl NativeController {
             obs: kind,
             inner: std::sync::Mutex::new(inner),
             spec,
+            ready: true,
         })
     }
 
     /// Starts a new episode; without a spec, with the previous one.
     #[pyo3(signature = (spec_json = None))]
     fn reset(&mut self, spec_json: Option<&str>) -> PyResult<()> {
+        self.ready = false;
         if let Some(j) = spec_json {
             self.spec = parse_spec(j)?;
         }
         let inner = self.inner.get_mut().unwrap_or_else(|p| p.into_inner());
-        inner.reset(&self.spec).map_err(control_err)
+        inner.reset(&self.spec).map_err(control_err)?;
+        self.ready = true;
+        Ok(())
     }
 
     /// The action for a 5-value state observation.
@@ -100,11 +109,8 @@ impl NativeController {
                 self.obs.name()
             ))));
         }
-        if let Some(v) = state.iter().find(|v| !v.is_finite()) {
-            return Err(PyValueError::new_err(format!(
-                "state observation must be finite (got {v})"
-            )));
-        }
+        pushbench_control::controller::check_state(&state)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
         self.act_on(py, Observation::State(state))
     }
 

@@ -15,6 +15,7 @@ pub fn sim_err(e: SimError) -> PyErr {
         | SimError::ActionOutOfRange(..)
         | SimError::InvalidState(_)
         | SimError::UnknownLetter(_)
+        | SimError::InvalidSpec(_)
         | SimError::Invalid(_) => PyValueError::new_err(e.to_string()),
         SimError::Geometry(_) => PyRuntimeError::new_err(e.to_string()),
     }
@@ -26,6 +27,7 @@ pub fn control_err(e: ControlError) -> PyErr {
     match e {
         ControlError::WrongObservation(_)
         | ControlError::MissingSpec(_)
+        | ControlError::InvalidSpec(_)
         | ControlError::Invalid(_) => PyValueError::new_err(e.to_string()),
         ControlError::NotReset | ControlError::Perception(_) | ControlError::External(_) => {
             PyRuntimeError::new_err(e.to_string())

@@ -55,6 +55,7 @@ fn task_spec(
         vis,
     )
     .map_err(errors::sim_err)?;
+    spec.validate().map_err(errors::sim_err)?;
     serde_json::to_string(&spec)
         .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))
 }

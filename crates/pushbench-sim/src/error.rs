@@ -20,6 +20,9 @@ pub enum SimError {
     /// Font or geometry processing failed (should not happen with the embedded font).
     #[error("geometry error: {0}")]
     Geometry(String),
+    /// A task specification that fails [`crate::spec::TaskSpec::validate`]: the field, and why.
+    #[error("invalid task spec: {0}")]
+    InvalidSpec(String),
     /// Any other invalid argument.
     #[error("{0}")]
     Invalid(String),

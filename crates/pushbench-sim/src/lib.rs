@@ -30,6 +30,7 @@ pub mod render;
 pub mod rng;
 pub mod spec;
 pub mod task;
+pub mod validate;
 pub mod world;
 
 pub use error::SimError;

@@ -3,21 +3,10 @@
 mod common;
 
 use base64::Engine;
-use common::pushbench;
+use common::{json_lines, pushbench};
 
 fn replies(args: &[&str], input: &str) -> Vec<serde_json::Value> {
-    let out = pushbench(args, Some(input));
-    assert!(
-        out.status.success(),
-        "exit {:?}: {}",
-        out.status,
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout)
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect()
+    json_lines(pushbench(args, Some(input)))
 }
 
 #[test]
@@ -143,4 +132,176 @@ fn end_of_input_exits_cleanly_and_bad_names_fail_at_start() {
     let out = pushbench(&["policy", "--controller", "nope"], Some(""));
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("unknown controller"));
+}
+
+/// The server's replies to raw `input` bytes (it must exit 0 within 10 minutes).
+fn replies_to_bytes(args: &[&str], input: &[u8]) -> Vec<serde_json::Value> {
+    json_lines(common::pushbench_timed(
+        args,
+        input,
+        std::time::Duration::from_secs(600),
+    ))
+}
+
+#[test]
+fn non_utf8_and_over_long_lines_get_errors_and_the_server_keeps_serving() {
+    let mut input = Vec::new();
+    input.extend_from_slice(b"{\"reset\": {\"task\": \"push-t\"}}\n");
+    input.extend_from_slice(b"{\"obs\": [1, 2, 3, 4, \xff\xfe]}\n");
+    // One byte over the 16 MiB cap (the external-controller side's), then a valid request.
+    input.extend(std::iter::repeat_n(b' ', 16 * 1024 * 1024 + 1));
+    input.push(b'\n');
+    // Exactly at the cap: whitespace around a request is still a request.
+    let obs = b"{\"obs\": [7, 8, 3, 4, 5]}";
+    input.extend_from_slice(obs);
+    input.extend(std::iter::repeat_n(b' ', 16 * 1024 * 1024 - obs.len()));
+    input.push(b'\n');
+    input.extend_from_slice(b"\x80\n");
+    input.extend_from_slice(b"{\"obs\": [1, 2, 3, 4, 5]}\n");
+    let r = replies_to_bytes(&["policy", "--controller", "hold"], &input);
+    assert_eq!(r.len(), 6, "{r:?}");
+    assert_eq!(r[0], serde_json::json!({"ok": true}));
+    assert!(
+        r[1]["error"].as_str().unwrap().contains("not UTF-8"),
+        "{:?}",
+        r[1]
+    );
+    assert!(
+        r[2]["error"]
+            .as_str()
+            .unwrap()
+            .contains("longer than 16777216 bytes"),
+        "{:?}",
+        r[2]
+    );
+    assert_eq!(r[3], serde_json::json!({"action": [7.0, 8.0]}));
+    assert!(
+        r[4]["error"].as_str().unwrap().contains("not UTF-8"),
+        "{:?}",
+        r[4]
+    );
+    assert_eq!(
+        r[5],
+        serde_json::json!({"action": [7.0, 8.0]}),
+        "same episode"
+    );
+}
+
+/// The spec `pushbench spec ARGS` prints, parsed.
+fn spec_of(args: &[&str]) -> serde_json::Value {
+    let mut a = vec!["spec"];
+    a.extend_from_slice(args);
+    serde_json::from_str(&common::ok(&a)).unwrap()
+}
+
+fn reset_with(
+    task: &str,
+    letter: Option<&str>,
+    vis: Option<&str>,
+    spec: &serde_json::Value,
+) -> String {
+    let mut r = serde_json::json!({"task": task, "spec": spec});
+    if let Some(l) = letter {
+        r["letter"] = l.into();
+    }
+    if let Some(v) = vis {
+        r["visibility"] = v.into();
+    }
+    serde_json::json!({ "reset": r }).to_string()
+}
+
+#[test]
+fn a_reset_whose_spec_contradicts_it_is_an_error() {
+    let t = spec_of(&["--task", "push-t"]);
+    let b = spec_of(&[
+        "--task",
+        "alphabet",
+        "--letter",
+        "B",
+        "--visibility",
+        "shape",
+    ]);
+    let input = [
+        reset_with("alphabet", Some("B"), None, &t),
+        reset_with("push-t", None, None, &b),
+        reset_with("alphabet", Some("C"), None, &b),
+        reset_with("alphabet", Some("B"), Some("full"), &b),
+        reset_with("alphabet", Some("B"), Some("shape"), &b),
+        reset_with("push-t", None, Some("full"), &t),
+    ]
+    .join("\n");
+    let r = replies(&["policy", "--controller", "hold"], &input);
+    let expected = [
+        "task \"alphabet\" but its spec is for \"push-t\"",
+        "but its spec is for \"alphabet\"",
+        "letter Some(\"C\") but its spec is for Some(\"B\")",
+        "visibility full but its spec is redacted to shape",
+    ];
+    for (reply, want) in r.iter().zip(expected) {
+        let e = reply["error"].as_str().unwrap_or_else(|| panic!("{reply}"));
+        assert!(e.contains(want), "{e}");
+    }
+    assert_eq!(r[4], serde_json::json!({"ok": true}));
+    assert_eq!(r[5], serde_json::json!({"ok": true}));
+}
+
+#[test]
+fn invalid_specs_are_refused_before_any_controller_or_chipmunk_call() {
+    // Issue 15: through `pushbench policy --controller mpc`, `dt = 0` or huge PD gains
+    // aborted the server (Chipmunk's cpAssertHard: "Body's velocity is invalid"), and a
+    // piece of three equal points made the planner panic after the reset had answered ok.
+    let good = spec_of(&["--task", "push-t"]);
+    let mutate = |f: &dyn Fn(&mut serde_json::Value)| {
+        let mut s = good.clone();
+        f(&mut s);
+        reset_with("push-t", None, None, &s)
+    };
+    let obs = r#"{"obs": [100.0, 120.0, 250.0, 300.0, 0.5]}"#.to_string();
+    let bad = [
+        (mutate(&|s| s["dt"] = 0.0.into()), "dt"),
+        (
+            mutate(&|s| s["pd_gains"] = serde_json::json!([1e308, 1e308])),
+            "pd_gains",
+        ),
+        (
+            mutate(&|s| s["shape"]["pieces"][0] = serde_json::json!([[1, 1], [1, 1], [1, 1]])),
+            "shape.pieces[0]",
+        ),
+        (mutate(&|s| s["mass"] = (-1.0).into()), "mass"),
+        (mutate(&|s| s["moment"] = 0.0.into()), "moment"),
+        (mutate(&|s| s["substeps"] = 0.into()), "substeps"),
+        (
+            mutate(&|s| s["pusher_radius"] = 0.0.into()),
+            "pusher_radius",
+        ),
+        (
+            mutate(&|s| s["shape"]["pieces"][1] = serde_json::json!([[0, 0], [10, 0], [20, 0]])),
+            "shape.pieces[1]",
+        ),
+    ];
+    for controller in ["mpc", "dubins", "contact"] {
+        let mut input = vec![reset_with("push-t", None, None, &good), obs.clone()];
+        for (line, _) in &bad {
+            input.extend([line.clone(), obs.clone(), obs.clone()]);
+        }
+        let r = replies(&["policy", "--controller", controller], &input.join("\n"));
+        assert_eq!(r.len(), 2 + 3 * bad.len(), "{controller}: {r:?}");
+        assert_eq!(r[0], serde_json::json!({"ok": true}));
+        assert!(r[1]["action"].is_array(), "{controller}: {:?}", r[1]);
+        for (k, (_, field)) in bad.iter().enumerate() {
+            let e = r[2 + 3 * k]["error"]
+                .as_str()
+                .unwrap_or_else(|| panic!("{controller} {field}: {:?}", r[2 + 3 * k]));
+            assert!(
+                e.contains(&format!("invalid task spec: {field}")),
+                "{controller}: {e}"
+            );
+            for i in [3 + 3 * k, 4 + 3 * k] {
+                let e = r[i]["error"]
+                    .as_str()
+                    .unwrap_or_else(|| panic!("{controller} {field}: {:?}", r[i]));
+                assert!(e.contains("no episode"), "{controller} {field}: {e}");
+            }
+        }
+    }
 }

@@ -276,6 +276,7 @@ impl Episode {
 impl Controller for ContactController {
     fn reset(&mut self, spec: &TaskSpec) -> Result<(), ControlError> {
         self.episode = None;
+        crate::controller::check_spec(spec)?;
         self.episode = Some(Episode::new(spec)?);
         Ok(())
     }
@@ -286,11 +287,7 @@ impl Controller for ContactController {
             Observation::State(o) => *o,
             Observation::Pixels(_) => return Err(ControlError::WrongObservation("vision")),
         };
-        if !obs.iter().all(|v| v.is_finite()) {
-            return Err(ControlError::Invalid(format!(
-                "non-finite observation {obs:?}"
-            )));
-        }
+        crate::controller::check_state(&obs)?;
         let s = ep.estimate(&obs);
         ep.identify(&s);
         let ctx = Context {

@@ -78,6 +78,7 @@ pub fn by_name(name: &str) -> Option<DubinsController> {
 impl Controller for DubinsController {
     fn reset(&mut self, spec: &TaskSpec) -> Result<(), ControlError> {
         self.adapter = None;
+        crate::controller::check_spec(spec)?;
         self.adapter = Some(Adapter::new(self.config.clone(), spec)?);
         Ok(())
     }

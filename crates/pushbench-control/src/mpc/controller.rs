@@ -151,6 +151,8 @@ struct Episode {
 
 impl Controller for MpcController {
     fn reset(&mut self, spec: &TaskSpec) -> Result<(), ControlError> {
+        self.ep = None;
+        crate::controller::check_spec(spec)?;
         self.ep = Some(Episode::new(spec)?);
         Ok(())
     }
@@ -162,11 +164,7 @@ impl Controller for MpcController {
             Observation::State(s) => *s,
             Observation::Pixels(_) => return Err(ControlError::WrongObservation("vision")),
         };
-        if state.iter().any(|v| !v.is_finite()) {
-            return Err(ControlError::Invalid(format!(
-                "observation has a non-finite value: {state:?}"
-            )));
-        }
+        crate::controller::check_state(&state)?;
         ep.act(state, &cfg)
     }
 }

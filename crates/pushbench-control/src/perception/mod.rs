@@ -107,6 +107,9 @@ impl Perception {
 
     /// Starts an episode: remembers the spec and forgets every frame-derived quantity.
     pub fn reset(&mut self, spec: &TaskSpec) -> Result<(), ControlError> {
+        // A failed reset leaves no episode behind.
+        self.spec = None;
+        self.template = None;
         self.template = match &spec.shape {
             Some(_) => Some(ShapeTemplate::from_spec(spec)?),
             None => None,

@@ -207,6 +207,9 @@ impl ScriptedController {
 
 impl Controller for ScriptedController {
     fn reset(&mut self, spec: &TaskSpec) -> Result<(), ControlError> {
+        // No episode until this reset succeeds (`act` checks the outline).
+        self.exterior.clear();
+        pushbench_control::controller::check_spec(spec)?;
         let shape = spec
             .shape
             .as_ref()
@@ -229,6 +232,7 @@ impl Controller for ScriptedController {
 
     fn act(&mut self, obs: &Observation) -> Result<Action, ControlError> {
         match obs {
+            Observation::State(_) if self.exterior.is_empty() => Err(ControlError::NotReset),
             Observation::State(s) => Ok(self.script.act(*s, &self.exterior, self.centroid)),
             Observation::Pixels(_) => Err(ControlError::WrongObservation("pixel")),
         }

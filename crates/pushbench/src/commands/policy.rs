@@ -3,9 +3,12 @@
 //! gym_pusht's observation format (the real gym_pusht included) can drive it.
 //!
 //! Malformed requests get `{"error": "..."}` and the server keeps serving; end of input
-//! exits 0. Blank lines are not requests and get no reply.
+//! exits 0. Blank lines are not requests and get no reply. Input is read as raw bytes, at
+//! most [`protocol::MAX_LINE_BYTES`] (16 MiB, the external-controller side's cap) per line:
+//! a longer line, or one that is not UTF-8, is answered with an error like any other
+//! malformed request.
 
-use std::io::{BufRead, Write};
+use std::io::Write;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use clap::Args;
@@ -56,14 +59,17 @@ impl Server {
             Some(o) => ObsKind::parse(o).map_err(|e| e.to_string())?,
             None => self.default_obs,
         };
+        let task = task_of(r)?;
         let spec = match &r.spec {
-            Some(s) => s.clone(),
-            None => {
-                let task = task_of(r)?;
-                TaskSpec::for_task(task, r.visibility.unwrap_or(self.default_visibility))
-                    .map_err(|e| e.to_string())?
+            Some(s) => {
+                consistent(r, s)?;
+                s.clone()
             }
+            None => TaskSpec::for_task(task, r.visibility.unwrap_or(self.default_visibility))
+                .map_err(|e| e.to_string())?,
         };
+        // The one validation boundary, before any controller (or Chipmunk) sees the spec.
+        spec.validate().map_err(|e| e.to_string())?;
         if self.controller.is_none() || obs != self.obs {
             self.controller = None;
             self.controller = Some(registry::make(&self.name, obs).map_err(|e| e.to_string())?);
@@ -85,7 +91,9 @@ impl Server {
 
     fn act(&mut self, obs: Observation, kind: ObsKind) -> Reply {
         if !self.ready {
-            return Reply::Error("send a reset first".into());
+            return Reply::Error(
+                "no episode: send a reset first (none was sent, or the last one failed)".into(),
+            );
         }
         if kind != self.obs {
             let want = if self.obs == ObsKind::State {
@@ -112,6 +120,32 @@ impl Server {
             }
         }
     }
+}
+
+/// A reset's `spec` must describe what the reset names: its task, letter and visibility.
+fn consistent(r: &ResetRequest, spec: &TaskSpec) -> Result<(), String> {
+    if spec.task != r.task {
+        return Err(format!(
+            "the reset names task {:?} but its spec is for {:?}",
+            r.task, spec.task
+        ));
+    }
+    if spec.letter != r.letter {
+        return Err(format!(
+            "the reset names letter {:?} but its spec is for {:?}",
+            r.letter, spec.letter
+        ));
+    }
+    if let Some(v) = r.visibility
+        && v != spec.visibility
+    {
+        return Err(format!(
+            "the reset names visibility {} but its spec is redacted to {}",
+            v.name(),
+            spec.visibility.name()
+        ));
+    }
+    Ok(())
 }
 
 /// The task a reset names.
@@ -146,14 +180,15 @@ pub fn run(args: &PolicyArgs) -> anyhow::Result<()> {
         ready: false,
     };
     let stdin = std::io::stdin();
+    let mut input = stdin.lock();
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
-    for line in stdin.lock().lines() {
-        let line = line?;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let reply = server.handle(&line);
+    while let Some(line) = protocol::read_line(&mut input, protocol::MAX_LINE_BYTES)? {
+        let reply = match line {
+            Ok(l) if l.trim().is_empty() => continue,
+            Ok(l) => server.handle(&l),
+            Err(e) => Reply::Error(e.to_string()),
+        };
         writeln!(out, "{}", protocol::reply_line(&reply))?;
         out.flush()?;
     }

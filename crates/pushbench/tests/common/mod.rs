@@ -2,12 +2,16 @@
 
 #![allow(dead_code)]
 
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::PathBuf;
 use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
 
-/// Runs `pushbench ARGS` with `stdin` (or none) and collects its output.
-pub fn pushbench(args: &[&str], stdin: Option<&str>) -> Output {
+/// Runs `pushbench ARGS` with raw `input` on its stdin and collects its output. The input is
+/// written from a thread (the child may answer while it reads; one that exits before
+/// reading just breaks the pipe); a child still running after `timeout` is killed and the
+/// test fails (a hang).
+pub fn pushbench_timed(args: &[&str], input: &[u8], timeout: Duration) -> Output {
     let mut child = Command::new(env!("CARGO_BIN_EXE_pushbench"))
         .args(args)
         .stdin(Stdio::piped())
@@ -15,13 +19,47 @@ pub fn pushbench(args: &[&str], stdin: Option<&str>) -> Output {
         .stderr(Stdio::piped())
         .spawn()
         .expect("spawn pushbench");
-    if let Some(input) = stdin {
-        // A child that rejects its arguments may exit before reading: ignore the broken pipe.
-        let _ = child.stdin.take().unwrap().write_all(input.as_bytes());
-    } else {
-        drop(child.stdin.take());
+    let mut stdin = child.stdin.take().unwrap();
+    let input = input.to_vec();
+    let writer = std::thread::spawn(move || {
+        let _ = stdin.write_all(&input);
+    });
+    let drain = |mut r: Box<dyn Read + Send>| {
+        std::thread::spawn(move || {
+            let mut b = Vec::new();
+            let _ = r.read_to_end(&mut b);
+            b
+        })
+    };
+    let stdout = drain(Box::new(child.stdout.take().unwrap()));
+    let stderr = drain(Box::new(child.stderr.take().unwrap()));
+    let deadline = Instant::now() + timeout;
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        if Instant::now() > deadline {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("pushbench {args:?} did not exit within {timeout:?} (hung?)");
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    };
+    writer.join().unwrap();
+    Output {
+        status,
+        stdout: stdout.join().unwrap(),
+        stderr: stderr.join().unwrap(),
     }
-    child.wait_with_output().unwrap()
+}
+
+/// Runs `pushbench ARGS` with `stdin` (or none) and collects its output.
+pub fn pushbench(args: &[&str], stdin: Option<&str>) -> Output {
+    pushbench_timed(
+        args,
+        stdin.unwrap_or("").as_bytes(),
+        Duration::from_secs(3600),
+    )
 }
 
 /// The JSON lines a successful run printed (asserts it succeeded).
