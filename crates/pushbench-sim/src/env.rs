@@ -70,8 +70,9 @@ pub struct Info {
     /// Pushes so far, counted by the simulator's Schmitt trigger.
     pub pushes: u32,
     /// True once any point of the block's footprint has been more than
-    /// [`ESCAPE_TOLERANCE_PX`] beyond a wall's inner face ([`footprint_escaped`]); stays true
-    /// for the episode. gym_pusht's kinematic pusher can squeeze the block through a wall,
+    /// [`ESCAPE_TOLERANCE_PX`] beyond a wall's inner face ([`footprint_escaped`]; after a
+    /// seeded reset that drew the block overlapping a wall, deeper than it has been since,
+    /// see [`Env::reset`]); stays true for the episode. gym_pusht's kinematic pusher can squeeze the block through a wall,
     /// and pushbench reproduces that physics: the flag says when it happened.
     pub escaped: bool,
 }
@@ -107,6 +108,10 @@ pub struct Env {
     /// The block pose (bits) `coverage` was computed at.
     coverage_pose: Option<[u64; 3]>,
     escaped: bool,
+    /// How deep beyond a wall's inner face the footprint may be without counting as
+    /// escaped, px: [`ESCAPE_TOLERANCE_PX`], or more while a seeded reset's own overlap
+    /// with a wall resolves (see [`Env::reset`]).
+    wall_allowance_px: f64,
     n_contacts: u64,
     renderer: Renderer,
 }
@@ -130,6 +135,7 @@ impl Env {
             coverage: 0.0,
             coverage_pose: None,
             escaped: false,
+            wall_allowance_px: ESCAPE_TOLERANCE_PX,
             n_contacts: 0,
             renderer: Renderer::new(),
         };
@@ -157,6 +163,13 @@ impl Env {
     /// generator, seeding it from OS entropy the first time), rebuilds the world and draws the
     /// initial state: agent integers in [50, 450), block integers in [100, 400), angle uniform
     /// in [−π, π). Returns the observation and info.
+    ///
+    /// gym_pusht's draw can place the T partly inside a wall (origin ≥ 100 px from it, the
+    /// stem 120 px long: e.g. seed 63); Chipmunk then pushes it out over the first steps.
+    /// That overlap is the benchmark's, not an escape: until the block is out of it, the
+    /// escape test allows the shallowest depth seen since the reset (never less than
+    /// [`ESCAPE_TOLERANCE_PX`]), so only pushing it deeper counts. `reset_to_state` has no
+    /// such allowance: a state given through a wall is escaped at once.
     pub fn reset(&mut self, seed: Option<u64>) -> ([f64; 5], Info) {
         self.reseed(seed);
         let rng = self.rng.as_mut().expect("seeded above");
@@ -166,7 +179,7 @@ impl Env {
         } else {
             DEFAULT_GOAL
         };
-        self.start_episode(state, goal);
+        self.start_episode(state, goal, true);
         (self.obs(), self.info())
     }
 
@@ -193,7 +206,7 @@ impl Env {
         } else {
             DEFAULT_GOAL
         };
-        self.start_episode(state, goal);
+        self.start_episode(state, goal, false);
         Ok((self.obs(), self.info()))
     }
 
@@ -205,7 +218,8 @@ impl Env {
         }
     }
 
-    fn start_episode(&mut self, state: [f64; 5], goal: [f64; 3]) {
+    /// `allow_reset_overlap`: a seeded draw's overlap with a wall is not an escape.
+    fn start_episode(&mut self, state: [f64; 5], goal: [f64; 3], allow_reset_overlap: bool) {
         self.world = World::new(self.block);
         self.world.set_state(state);
         self.set_goal(goal);
@@ -213,6 +227,11 @@ impl Env {
         self.pushes = PushCounter::default();
         self.last_action = None;
         self.escaped = false;
+        self.wall_allowance_px = ESCAPE_TOLERANCE_PX;
+        if allow_reset_overlap {
+            let depth = wall_penetration_px(&self.world.block_world_pieces());
+            self.wall_allowance_px = depth.max(ESCAPE_TOLERANCE_PX);
+        }
         self.n_contacts = self.world.contact_points().div_ceil(1000);
         self.coverage_pose = None;
         self.refresh_coverage();
@@ -235,7 +254,9 @@ impl Env {
         if self.coverage_pose != Some(pose) {
             let pieces = self.world.block_world_pieces();
             self.coverage = overlap_area(&self.goal_pieces, &pieces) / self.goal_area;
-            self.escaped |= footprint_escaped(&pieces);
+            let depth = wall_penetration_px(&pieces);
+            self.escaped |= depth > self.wall_allowance_px;
+            self.wall_allowance_px = depth.clamp(ESCAPE_TOLERANCE_PX, self.wall_allowance_px);
             self.coverage_pose = Some(pose);
         }
     }
@@ -383,6 +404,23 @@ pub fn footprint_escaped(pieces: &[Vec<Point>]) -> bool {
         .flatten()
         .flatten()
         .any(|v| !range.contains(v))
+}
+
+/// How far the footprint's deepest point lies beyond a wall's inner face, px (0 when the
+/// whole footprint is inside; infinite for a non-finite vertex).
+pub fn wall_penetration_px(pieces: &[Vec<Point>]) -> f64 {
+    pieces
+        .iter()
+        .flatten()
+        .flatten()
+        .map(|&c| {
+            if c.is_finite() {
+                (WALL_INNER[0] - c).max(c - WALL_INNER[1]).max(0.0)
+            } else {
+                f64::INFINITY
+            }
+        })
+        .fold(0.0, f64::max)
 }
 
 /// Rejects actions Chipmunk cannot take: non-finite or beyond [`ACTION_LIMIT_PX`].

@@ -281,3 +281,35 @@ fn a_block_outside_the_walls_is_flagged_escaped() {
     let (_, info) = env.reset(Some(0));
     assert!(!info.escaped, "a reset clears it");
 }
+
+#[test]
+fn a_seeded_reset_overlapping_a_wall_is_not_an_escape() {
+    use pushbench_sim::env::wall_penetration_px;
+    // gym_pusht's draw for seed 63 puts part of the T more than 2 px inside a wall; with
+    // the pusher held still, Chipmunk pushes it out and nothing escapes.
+    let mut env = raw_env();
+    let (obs, info) = env.reset(Some(63));
+    let depth = wall_penetration_px(&env.world().block_world_pieces());
+    assert!(
+        depth > 2.0,
+        "seed 63 should start overlapping a wall: {depth}"
+    );
+    assert!(!info.escaped);
+    for _ in 0..50 {
+        assert!(!env.step([obs[0], obs[1]]).unwrap().info.escaped);
+    }
+    let after = wall_penetration_px(&env.world().block_world_pieces());
+    assert!(after <= 2.0, "the wall pushed it out: {after}");
+    // The same state given to reset_to_state is escaped at once.
+    let state = {
+        let mut e = raw_env();
+        e.reset(Some(63)).0
+    };
+    let (_, info) = env.reset_to_state(state, None).unwrap();
+    assert_eq!(
+        info.escaped,
+        wall_penetration_px(&env.world().block_world_pieces()) > 2.0
+    );
+    assert_eq!(wall_penetration_px(&[vec![[f64::NAN, 0.0]]]), f64::INFINITY);
+    assert_eq!(wall_penetration_px(&[vec![[1.0, 300.0]]]), 6.0);
+}
