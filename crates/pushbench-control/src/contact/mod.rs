@@ -287,7 +287,11 @@ impl Controller for ContactController {
             Observation::State(o) => *o,
             Observation::Pixels(_) => return Err(ControlError::WrongObservation("vision")),
         };
-        crate::controller::check_state(&obs)?;
+        if !obs.iter().all(|v| v.is_finite()) {
+            return Err(ControlError::Invalid(format!(
+                "non-finite observation {obs:?}"
+            )));
+        }
         let s = ep.estimate(&obs);
         ep.identify(&s);
         let ctx = Context {

@@ -192,7 +192,11 @@ impl Adapter {
 
     /// The next pusher target for a state observation.
     pub fn act(&mut self, obs: &[f64; 5]) -> Result<Point, ControlError> {
-        crate::controller::check_state(obs)?;
+        if obs.iter().any(|v| !v.is_finite()) {
+            return Err(ControlError::Invalid(format!(
+                "non-finite observation {obs:?}"
+            )));
+        }
         let p = [obs[0], obs[1]];
         let theta = match self.theta {
             Some(prev) => prev + wrap_angle(obs[4] - prev),
