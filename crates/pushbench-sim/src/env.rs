@@ -21,6 +21,10 @@ pub use pushbench_planar::constants::{ARENA, WALL_INNER};
 /// Chipmunk never sees a non-finite velocity (its `-DNDEBUG` build does not check, and one
 /// would turn the whole state to NaN).
 pub const ACTION_LIMIT_PX: f64 = 1.0e6;
+/// How far a point of the block's footprint may lie beyond a wall's inner face before the
+/// block counts as escaped, px: a block pressed against a wall sinks into it a little
+/// (Chipmunk's contacts are soft against a kinematic pusher), one pushed through it much more.
+pub const ESCAPE_TOLERANCE_PX: f64 = 2.0;
 /// Margin kept between a randomized goal's outline and the walls' inner faces, px: room for
 /// the pusher (diameter 30 px) to get behind the block.
 pub const RANDOM_GOAL_MARGIN_PX: f64 = 40.0;
@@ -66,8 +70,11 @@ pub struct Info {
     pub is_success: bool,
     /// Pushes so far, counted by the simulator's Schmitt trigger.
     pub pushes: u32,
-    /// True once the block's centre of gravity has left the walls (a kinematic pusher can
-    /// squeeze it through a wall in gym_pusht too).
+    /// True once any point of the block's footprint has been more than
+    /// [`ESCAPE_TOLERANCE_PX`] beyond a wall's inner face ([`footprint_escaped`]; after a
+    /// seeded reset that drew the block overlapping a wall, deeper than it has been since,
+    /// see [`Env::reset`]); stays true for the episode. gym_pusht's kinematic pusher can squeeze the block through a wall,
+    /// and pushbench reproduces that physics: the flag says when it happened.
     pub escaped: bool,
 }
 
@@ -102,6 +109,10 @@ pub struct Env {
     /// The block pose (bits) `coverage` was computed at.
     coverage_pose: Option<[u64; 3]>,
     escaped: bool,
+    /// How deep beyond a wall's inner face the footprint may be without counting as
+    /// escaped, px: [`ESCAPE_TOLERANCE_PX`], or more while a seeded reset's own overlap
+    /// with a wall resolves (see [`Env::reset`]).
+    wall_allowance_px: f64,
     n_contacts: u64,
     /// The block's [`bounding_radius`] about its body origin, px.
     block_radius_px: f64,
@@ -127,6 +138,7 @@ impl Env {
             coverage: 0.0,
             coverage_pose: None,
             escaped: false,
+            wall_allowance_px: ESCAPE_TOLERANCE_PX,
             n_contacts: 0,
             block_radius_px: bounding_radius(&block.exterior),
             renderer: Renderer::new(),
@@ -155,6 +167,13 @@ impl Env {
     /// generator, seeding it from OS entropy the first time), rebuilds the world and draws the
     /// initial state: agent integers in [50, 450), block integers in [100, 400), angle uniform
     /// in [−π, π). Returns the observation and info.
+    ///
+    /// gym_pusht's draw can place the T partly inside a wall (origin ≥ 100 px from it, the
+    /// stem 120 px long: e.g. seed 63); Chipmunk then pushes it out over the first steps.
+    /// That overlap is the benchmark's, not an escape: until the block is out of it, the
+    /// escape test allows the shallowest depth seen since the reset (never less than
+    /// [`ESCAPE_TOLERANCE_PX`]), so only pushing it deeper counts. `reset_to_state` has no
+    /// such allowance: a state given through a wall is escaped at once.
     pub fn reset(&mut self, seed: Option<u64>) -> ([f64; 5], Info) {
         self.reseed(seed);
         let rng = self.rng.as_mut().expect("seeded above");
@@ -164,7 +183,7 @@ impl Env {
         } else {
             DEFAULT_GOAL
         };
-        self.start_episode(state, goal);
+        self.start_episode(state, goal, true);
         (self.obs(), self.info())
     }
 
@@ -191,7 +210,7 @@ impl Env {
         } else {
             DEFAULT_GOAL
         };
-        self.start_episode(state, goal);
+        self.start_episode(state, goal, false);
         Ok((self.obs(), self.info()))
     }
 
@@ -203,7 +222,8 @@ impl Env {
         }
     }
 
-    fn start_episode(&mut self, state: [f64; 5], goal: [f64; 3]) {
+    /// `allow_reset_overlap`: a seeded draw's overlap with a wall is not an escape.
+    fn start_episode(&mut self, state: [f64; 5], goal: [f64; 3], allow_reset_overlap: bool) {
         self.world = World::new(self.block);
         self.world.set_state(state);
         self.set_goal(goal);
@@ -211,10 +231,14 @@ impl Env {
         self.pushes = PushCounter::default();
         self.last_action = None;
         self.escaped = false;
+        self.wall_allowance_px = ESCAPE_TOLERANCE_PX;
+        if allow_reset_overlap {
+            let depth = wall_penetration_px(&self.world.block_world_pieces());
+            self.wall_allowance_px = depth.max(ESCAPE_TOLERANCE_PX);
+        }
         self.n_contacts = self.world.contact_points().div_ceil(1000);
         self.coverage_pose = None;
         self.refresh_coverage();
-        self.update_escape();
     }
 
     fn set_goal(&mut self, goal: [f64; 3]) {
@@ -223,7 +247,8 @@ impl Env {
         self.goal_area = pieces_area(&self.goal_pieces);
     }
 
-    /// Recomputes the coverage unless the block has not moved since it was computed.
+    /// Recomputes the coverage and the escape flag unless the block has not moved since they
+    /// were computed (both are functions of the block pose alone).
     ///
     /// Exact: the block's world pieces come from its Chipmunk transform, which is a function
     /// of its angle and origin alone (`cpBodyGetPosition` is the transform's translation),
@@ -231,23 +256,17 @@ impl Env {
     fn refresh_coverage(&mut self) {
         let pose = self.world.block_pose().map(f64::to_bits);
         if self.coverage_pose != Some(pose) {
-            self.coverage = self.compute_coverage();
+            let pieces = self.world.block_world_pieces();
+            self.coverage = overlap_area(&self.goal_pieces, &pieces) / self.goal_area;
+            let depth = wall_penetration_px(&pieces);
+            self.escaped |= depth > self.wall_allowance_px;
+            self.wall_allowance_px = depth.clamp(ESCAPE_TOLERANCE_PX, self.wall_allowance_px);
             self.coverage_pose = Some(pose);
         }
     }
 
     fn compute_coverage(&self) -> f64 {
         overlap_area(&self.goal_pieces, &self.world.block_world_pieces()) / self.goal_area
-    }
-
-    fn update_escape(&mut self) {
-        let c = self
-            .world
-            .block_local_to_world(self.block.center_of_gravity);
-        let outside = c
-            .iter()
-            .any(|v| !(WALL_INNER[0] - 2.0..=WALL_INNER[1] + 2.0).contains(v));
-        self.escaped |= outside;
     }
 
     /// One control step toward the target `action` (px), as gym_pusht's `step`.
@@ -269,7 +288,6 @@ impl Env {
             || self.surface_gap(),
         );
         self.pushes.update(gap);
-        self.update_escape();
         let task = self.config.task;
         let terminated = task.is_success(self.coverage);
         let truncated = self.config.max_steps.is_some_and(|m| self.steps >= m);
@@ -385,6 +403,36 @@ impl Env {
     pub fn world(&self) -> &World {
         &self.world
     }
+}
+
+/// Whether a footprint (its convex pieces in world coordinates, px) has a point more than
+/// [`ESCAPE_TOLERANCE_PX`] beyond a wall's inner face ([`WALL_INNER`]: 7 px and 504 px on
+/// both axes), i.e. outside [5, 506]² px. Checking the vertices is exact: a polygon's extreme
+/// along an axis is at a vertex. A non-finite vertex counts as escaped.
+pub fn footprint_escaped(pieces: &[Vec<Point>]) -> bool {
+    let range = WALL_INNER[0] - ESCAPE_TOLERANCE_PX..=WALL_INNER[1] + ESCAPE_TOLERANCE_PX;
+    pieces
+        .iter()
+        .flatten()
+        .flatten()
+        .any(|v| !range.contains(v))
+}
+
+/// How far the footprint's deepest point lies beyond a wall's inner face, px (0 when the
+/// whole footprint is inside; infinite for a non-finite vertex).
+pub fn wall_penetration_px(pieces: &[Vec<Point>]) -> f64 {
+    pieces
+        .iter()
+        .flatten()
+        .flatten()
+        .map(|&c| {
+            if c.is_finite() {
+                (WALL_INNER[0] - c).max(c - WALL_INNER[1]).max(0.0)
+            } else {
+                f64::INFINITY
+            }
+        })
+        .fold(0.0, f64::max)
 }
 
 /// Rejects actions Chipmunk cannot take: non-finite or beyond [`ACTION_LIMIT_PX`].

@@ -275,6 +275,7 @@ impl Episode {
 impl Controller for ContactController {
     fn reset(&mut self, spec: &TaskSpec) -> Result<(), ControlError> {
         self.episode = None;
+        crate::controller::check_spec(spec)?;
         self.episode = Some(Episode::new(spec)?);
         Ok(())
     }
