@@ -13,9 +13,11 @@
 //! Module map: [`config`] (what to do), [`record`] (one episode), [`keypoints`]
 //! (diffusion_policy's 9 block keypoints), [`stats`] (feature statistics), [`video`]
 //! (H.264/MP4), [`lerobot`] (shared LeRobot pieces), [`lerobot_v3`], [`lerobot_v21`],
-//! [`zarr`], [`manifest`] (the checking sidecar).
+//! [`zarr`], [`manifest`] (the checking sidecar), [`dataset`] (finished episodes into a
+//! folder: the writer every producer shares, and the atomic swap).
 
 pub mod config;
+pub mod dataset;
 pub mod keypoints;
 pub mod lerobot;
 pub mod lerobot_v21;
@@ -38,6 +40,7 @@ pub use config::{
     ControllerFactory, DemosConfig, Format, Keep, TaskKind, VideoSettings, registry_factory,
     task_text,
 };
+pub use dataset::{DatasetWriter, swap_into_place, temp_dir_for};
 
 use crate::lerobot::FPS;
 use crate::record::{EpisodeRecord, IMAGE_SIZE, record_episode};
@@ -133,54 +136,11 @@ pub struct DemosReport {
     pub write_wall: Duration,
 }
 
-enum Sink {
-    V3(Box<lerobot_v3::LeRobotV3Writer>),
-    V21(Box<lerobot_v21::LeRobotV21Writer>),
-    Zarr(Box<zarr::ZarrWriter>),
-}
-
-impl Sink {
-    fn add(&mut self, ep: &EpisodeRecord, video: Option<&EncodedVideo>) -> Result<(), DemosError> {
-        let need = || DemosError::Internal("no video for a LeRobot episode".into());
-        match self {
-            Sink::V3(w) => w.add(ep, video.ok_or_else(need)?),
-            Sink::V21(w) => w.add(ep, video.ok_or_else(need)?),
-            Sink::Zarr(w) => w.add(ep),
-        }
-    }
-
-    fn finish(self, extra: serde_json::Value) -> Result<(), DemosError> {
-        match self {
-            Sink::V3(w) => w.finish(extra),
-            Sink::V21(w) => w.finish(extra),
-            Sink::Zarr(w) => {
-                let root = w.finish()?;
-                let attrs = json!({"pushbench": extra["pushbench"].clone()});
-                std::fs::write(root.join(".zattrs"), serde_json::to_string_pretty(&attrs)?)?;
-                Ok(())
-            }
-        }
-    }
-}
-
 struct Outcome {
     rec: EpisodeRecord,
     video: Option<EncodedVideo>,
     record_time: Duration,
     encode_time: Duration,
-}
-
-fn temp_dir_for(out: &Path) -> Result<PathBuf, DemosError> {
-    let name = out
-        .file_name()
-        .ok_or_else(|| DemosError::Config(format!("{} has no final component", out.display())))?
-        .to_string_lossy()
-        .into_owned();
-    let parent = match out.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    Ok(parent.join(format!(".{name}.partial-{}", std::process::id())))
 }
 
 /// Makes a demonstration dataset as `cfg` says. `progress(done, total)` is called after
@@ -201,10 +161,7 @@ pub fn run_demos(
     std::fs::create_dir_all(&tmp)?;
     match run_into(cfg, &tmp, progress) {
         Ok(mut report) => {
-            if cfg.out.exists() {
-                std::fs::remove_dir_all(&cfg.out)?;
-            }
-            std::fs::rename(&tmp, &cfg.out)?;
+            dataset::swap_into_place(&tmp, &cfg.out)?;
             report.out = cfg.out.clone();
             Ok(report)
         }
@@ -233,19 +190,8 @@ fn run_into(
         .num_threads(jobs)
         .build()
         .map_err(|e| DemosError::Pool(e.to_string()))?;
-    let lerobot = matches!(cfg.format, Format::LeRobotV3 | Format::LeRobotV21);
-    let mut sink = match cfg.format {
-        Format::LeRobotV3 => Sink::V3(Box::new(lerobot_v3::LeRobotV3Writer::create(
-            root,
-            cfg.environment_state,
-        )?)),
-        Format::LeRobotV21 => Sink::V21(Box::new(lerobot_v21::LeRobotV21Writer::create(
-            root,
-            cfg.environment_state,
-        )?)),
-        Format::Zarr => Sink::Zarr(Box::new(zarr::ZarrWriter::create(root)?)),
-    };
-    let mut manifest = manifest::Manifest::default();
+    let lerobot = DatasetWriter::needs_video(cfg.format);
+    let mut sink = DatasetWriter::create(root, cfg.format, cfg.environment_state)?;
     let total_target = match cfg.episodes {
         Some(n) => n * tasks.len(),
         None => n_seeds * tasks.len(),
@@ -321,7 +267,6 @@ fn run_into(
                     summary.successes += 1;
                 }
                 if keep_all || o.rec.success {
-                    manifest.add(&o.rec, report.episodes as i64);
                     // Inside the pool: the zarr writer compresses chunks in parallel.
                     pool.install(|| sink.add(&o.rec, o.video.as_ref()))?;
                     report.episodes += 1;
@@ -363,7 +308,6 @@ fn run_into(
             "video": {"codec": "h264", "encoder": "openh264", "qp": cfg.video.qp, "gop": cfg.video.gop, "pix_fmt": "yuv420p"},
         }
     });
-    manifest.write(root, header.clone())?;
     pool.install(|| sink.finish(header))?;
     report.write_wall += tw.elapsed();
     report.wall = start.elapsed();
