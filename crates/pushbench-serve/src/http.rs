@@ -1,7 +1,8 @@
 //! The HTTP side: routes, the guards every request passes, and the Browse endpoints.
 //!
 //! Guards (all requests): on a loopback address the `Host` header must name this server
-//! (`127.0.0.1`, `localhost` or `[::1]` with its port), which defeats DNS rebinding;
+//! (`127.0.0.1`, `localhost`, `[::1]` or the bound address, with its port), which defeats
+//! DNS rebinding;
 //! requests a browser marks `Sec-Fetch-Site: cross-site` are refused except a plain
 //! navigation to the page itself, so another site can neither read the API nor make the
 //! server re-simulate; the WebSocket also checks `Origin` ([`crate::ws`]). Every response
@@ -78,7 +79,11 @@ impl AppState {
             Some(p) => p == self.addr.port().to_string(),
             None => self.addr.port() == 80,
         };
-        port_ok && matches!(name, "127.0.0.1" | "localhost" | "[::1]")
+        let own = match self.addr.ip() {
+            std::net::IpAddr::V4(ip) => ip.to_string(),
+            std::net::IpAddr::V6(ip) => format!("[{ip}]"),
+        };
+        port_ok && (matches!(name, "127.0.0.1" | "localhost" | "[::1]") || name == own)
     }
 }
 

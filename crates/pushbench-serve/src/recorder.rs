@@ -474,7 +474,8 @@ impl Writer {
     }
 }
 
-/// A reply channel to a session.
+/// A reply channel to a session (never waited on: a tab that stopped reading must not
+/// hold up everyone's recordings).
 pub type Reply = tokio::sync::mpsc::Sender<ServerMsg>;
 
 enum Job {
@@ -632,7 +633,7 @@ fn run(rx: Receiver<Job>, mut writer: Writer) {
                         )),
                         Err(e) => ServerMsg::error(e),
                     };
-                    let _ = reply.blocking_send(msg);
+                    let _ = reply.try_send(msg);
                     i += 1;
                 }
                 Job::Append { target, .. } => {
@@ -670,7 +671,7 @@ fn run(rx: Receiver<Job>, mut writer: Writer) {
                             )),
                             Err(e) => ServerMsg::error(format!("recording failed: {e}")),
                         };
-                        let _ = reply.blocking_send(msg);
+                        let _ = reply.try_send(msg);
                     }
                 }
             }

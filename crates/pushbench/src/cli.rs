@@ -48,6 +48,8 @@ pub enum Command {
     History(curriculum::HistoryArgs),
     /// Serve a controller over the JSON-lines policy protocol (stdin -> stdout).
     Policy(policy::PolicyArgs),
+    /// The local web app: play with the mouse, record, watch controllers, browse runs.
+    Serve(crate::serve_cmd::ServeArgs),
 }
 
 /// Runs one parsed command line.
@@ -58,6 +60,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Render(args) => render_cmd::run(&args),
         Command::Perception(args) => perception_cmd::run(&args),
         Command::Demos(args) => demos_cmd::run(&args),
+        Command::Serve(args) => crate::serve_cmd::run(&args),
         Command::Figure(cmd) => render_cmd::figure(&cmd),
         Command::Bench(args) => bench::run(&args),
         Command::Soak(args) => soak::run(&args),

@@ -18,6 +18,7 @@ mod policy;
 mod render_cmd;
 mod report;
 mod rollout;
+mod serve_cmd;
 mod soak;
 mod spec_cmd;
 mod task_args;
