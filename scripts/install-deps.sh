@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what pushbench needs on a fresh Debian machine. Idempotent.
 # - Chipmunk2D (gym_pusht's physics engine, Debian's libchipmunk-dev 7.0.3), with apt-get.
+# - Chromium (Debian's `chromium`, for the web app's end-to-end browser test), with apt-get.
 # - MuJoCo (the arms world, crates/pushbench-arms): libmujoco.so from the PyPI wheel `mujoco`
 #   of exactly the version the locked mujoco-rs crate is built for (its version's `+mj-X.Y.Z`),
 #   unpacked into third_party/mujoco/lib (git-ignored). .cargo/config.toml points mujoco-rs
@@ -8,11 +9,18 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+missing=()
 if [ ! -e /usr/lib/x86_64-linux-gnu/libchipmunk.a ] && [ ! -e /usr/include/chipmunk/chipmunk.h ]; then
+  missing+=(libchipmunk-dev)
+fi
+if [ ! -x /usr/bin/chromium ]; then
+  missing+=(chromium)
+fi
+if [ "${#missing[@]}" -gt 0 ]; then
   SUDO=""
   [ "$(id -u)" -ne 0 ] && SUDO="sudo"
   $SUDO apt-get update -qq
-  $SUDO apt-get install -y -qq libchipmunk-dev
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}"
 fi
 
 MUJOCO_VERSION="$(grep -A1 '^name = "mujoco-rs"$' Cargo.lock | sed -n 's/^version = ".*+mj-\(.*\)"$/\1/p')"

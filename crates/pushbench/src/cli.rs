@@ -3,8 +3,8 @@
 use clap::{Parser, Subcommand};
 
 use crate::commands::{
-    bench, curriculum, demos, eval, perception, policy, render, report, results, rollout, soak,
-    spec,
+    bench, curriculum, demos, eval, perception, policy, render, report, results, rollout, serve,
+    soak, spec,
 };
 
 /// Push-T and Push-Alphabet: a faithful, fast gym_pusht world, procedural controllers and
@@ -51,6 +51,8 @@ pub enum Command {
     Policy(policy::PolicyArgs),
     /// Re-run every row of the README's results table and print it in the README's format.
     Results(results::ResultsArgs),
+    /// The local web app: play with the mouse, record, watch controllers, browse runs.
+    Serve(serve::ServeArgs),
 }
 
 /// Runs one parsed command line.
@@ -61,6 +63,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Render(args) => render::run(&args),
         Command::Perception(args) => perception::run(&args),
         Command::Demos(args) => demos::run(&args),
+        Command::Serve(args) => serve::run(&args),
         Command::Figure(cmd) => render::figure(&cmd),
         Command::Bench(args) => bench::run(&args),
         Command::Soak(args) => soak::run(&args),
