@@ -378,9 +378,14 @@ async fn play_record_watch_and_browse_in_a_real_browser() {
         "a touch move",
     )
     .await;
-    page.execute(touch(DispatchTouchEventType::TouchEnd, vec![]))
-        .await
-        .unwrap();
+    // chromiumoxide drops an empty `touchPoints` list (Chrome then answers "Invalid
+    // parameters"); Chrome takes the released point instead.
+    page.execute(touch(
+        DispatchTouchEventType::TouchEnd,
+        vec![TouchPoint::new(p.x + 40.0, p.y)],
+    ))
+    .await
+    .unwrap();
 
     // ---------- Watch: a vision controller, its camera beside the arena ----------
     click(&page, "#tabs button[data-tab=watch]").await;
