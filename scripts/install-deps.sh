@@ -5,6 +5,7 @@
 #   into third_party/chipmunk (git-ignored) with `apt-get source`; crates/pushbench-sim's build.rs
 #   compiles it with -O2 -DNDEBUG and links it statically (Debian's binary package is a debug
 #   build whose sanity checks cost ~12% of a step). deb-src is enabled for this if it is not.
+# - Chromium (Debian's `chromium`, for the web app's end-to-end browser test), with apt-get.
 # - MuJoCo (the arms world, crates/pushbench-arms): libmujoco.so from the PyPI wheel `mujoco`
 #   of exactly the version the locked mujoco-rs crate is built for (its version's `+mj-X.Y.Z`),
 #   unpacked into third_party/mujoco/lib (git-ignored). .cargo/config.toml points mujoco-rs
@@ -59,6 +60,11 @@ if [ "$(chipmunk_version "$CHIPMUNK_DIR")" != "$CHIPMUNK_VERSION" ]; then
   mv "$SRC_TMP/src" "$CHIPMUNK_DIR"
   rm -rf "$SRC_TMP"
   trap - EXIT
+fi
+
+if [ ! -x /usr/bin/chromium ]; then
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq chromium
 fi
 
 MUJOCO_VERSION="$(grep -A1 '^name = "mujoco-rs"$' Cargo.lock | sed -n 's/^version = ".*+mj-\(.*\)"$/\1/p')"

@@ -4,6 +4,7 @@ use clap::{Parser, Subcommand};
 
 use crate::commands::{
     arm, bench, curriculum, demos, eval, perception, policy, render, report, results, rollout,
+    serve,
     soak, spec,
 };
 
@@ -55,6 +56,8 @@ pub enum Command {
     /// The arms' kinematics (`arm fk --robot franka --q ...`).
     #[command(subcommand)]
     Arm(arm::ArmCommand),
+    /// The local web app: play with the mouse, record, watch controllers, browse runs.
+    Serve(serve::ServeArgs),
 }
 
 /// Runs one parsed command line.
@@ -65,6 +68,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Render(args) => render::run(&args),
         Command::Perception(args) => perception::run(&args),
         Command::Demos(args) => demos::run(&args),
+        Command::Serve(args) => serve::run(&args),
         Command::Figure(cmd) => render::figure(&cmd),
         Command::Bench(args) => bench::run(&args),
         Command::Soak(args) => soak::run(&args),

@@ -13,5 +13,6 @@ pub mod render;
 pub mod report;
 pub mod results;
 pub mod rollout;
+pub mod serve;
 pub mod soak;
 pub mod spec;
