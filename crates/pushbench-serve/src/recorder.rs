@@ -297,8 +297,15 @@ pub fn replay(ep: &RecordedEpisode) -> Result<EpisodeRecord, String> {
         }) as Box<dyn Controller>)
     });
     // The live episode ended at its last action (success, escape or the step limit).
-    let rec = record_episode(task, ep.seed, Some(ep.actions.len() as u32), &factory)
-        .map_err(|e| e.to_string())?;
+    // The web app plays the planar world only (the arms in the pages are still to come).
+    let rec = record_episode(
+        task,
+        ep.seed,
+        Some(ep.actions.len() as u32),
+        pushbench_harness::Embodiment::Planar,
+        &factory,
+    )
+    .map_err(|e| e.to_string())?;
     let same = rec.len() == ep.actions.len()
         && rec.success == ep.success
         && rec.final_coverage.to_bits() == ep.final_coverage.to_bits()

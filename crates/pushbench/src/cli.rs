@@ -4,8 +4,7 @@ use clap::{Parser, Subcommand};
 
 use crate::commands::{
     arm, bench, curriculum, demos, eval, perception, policy, render, report, results, rollout,
-    serve,
-    soak, spec,
+    serve, soak, spec,
 };
 
 /// Push-T and Push-Alphabet: a faithful, fast gym_pusht world, procedural controllers and
