@@ -32,8 +32,8 @@ fn reported_coverage_is_fresh_coverage_after_every_step() {
                 };
                 let step = env.step(a).unwrap();
                 let goal = env.goal_pieces().to_vec();
-                let fresh = overlap_area(&goal, &env.world().block_world_pieces())
-                    / pieces_area(&goal);
+                let fresh =
+                    overlap_area(&goal, &env.world().block_world_pieces()) / pieces_area(&goal);
                 assert_eq!(
                     step.info.coverage.to_bits(),
                     fresh.to_bits(),
@@ -49,5 +49,8 @@ fn reported_coverage_is_fresh_coverage_after_every_step() {
             }
         }
     }
-    assert!(resting >= 100, "only {resting} of {steps} steps left the block at rest");
+    assert!(
+        resting >= 100,
+        "only {resting} of {steps} steps left the block at rest"
+    );
 }
