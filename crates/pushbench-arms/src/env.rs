@@ -29,7 +29,7 @@ use crate::frames::{MM_PER_M, table_to_planar};
 use crate::robot::Robot;
 use crate::scene::{SceneParams, TABLE_X_HALF_M, TABLE_Y_NEAR_M, table_far_edge_m};
 use crate::view::SceneView;
-use crate::world::ArmWorld;
+use crate::world::{ArmWorld, physics_steps_per_action};
 
 /// Tilt beyond which the block has tipped over, rad (10°).
 pub const TIP_OVER_RAD: f64 = 10.0 * std::f64::consts::PI / 180.0;
@@ -415,7 +415,12 @@ impl ArmEnv {
             spec.center_of_gravity = Some(cog);
             spec.friction = Some(self.config.scene.stick_friction);
             spec.table_friction = Some(self.config.scene.table_friction);
+            // The tip's drive: the planar PD at every physics step (so `substeps` physics
+            // steps of `dt` make one 0.1 s control step), its speed capped.
             spec.dt = Some(self.config.scene.timestep_s);
+            spec.substeps = Some(physics_steps_per_action(&self.config.scene) as u32);
+            // 1 px = 1 mm on the table.
+            spec.pusher_max_speed = Some(self.config.controller.max_speed_mm_s);
         }
         spec.camera = Some(self.camera(96).spec());
         Ok(spec)

@@ -12,6 +12,14 @@
 //!   rounding differs), and invertible, which gives the one-step ("dead-beat") action
 //!   ([`PusherModel::action_for`]) and the velocity the pusher must have had
 //!   ([`PusherModel::infer_velocity`]), so a controller needs no velocity sensor.
+//!
+//! A drive may have a speed limit ([`PusherModel::with_max_speed`]): an arm's Cartesian
+//! controller runs the same PD on its reference point and caps the reference's speed after
+//! each physics step. gym_pusht's disc has none. Where the limit binds the map is no longer
+//! linear: [`PusherModel::predict`] then steps substep by substep, [`PusherModel::action_for`]
+//! keeps to the largest part of the linear move that stays under the limit (so predictions stay
+//! exact), and [`PusherModel::infer_velocity`] refines its linear guess against the stepped
+//! model.
 
 use crate::constants::{DT_S, PD_GAINS, PUSHER_RADIUS_PX, SUBSTEPS};
 use crate::geometry::Point;
@@ -33,6 +41,8 @@ pub struct PusherModel {
     dt_s: f64,
     substeps: u32,
     radius_px: f64,
+    /// Speed limit of the drive, px/s (infinite: none).
+    max_speed_px_s: f64,
     /// Position after one control step per axis: `p' = pos[0]·p + pos[1]·v + pos[2]·target`.
     pos: [f64; 3],
     /// Velocity after one control step per axis: `v' = vel[0]·p + vel[1]·v + vel[2]·target`.
@@ -48,6 +58,7 @@ impl PusherModel {
             dt_s,
             substeps,
             radius_px,
+            max_speed_px_s: f64::INFINITY,
             pos: [0.0; 3],
             vel: [0.0; 3],
         };
@@ -66,6 +77,18 @@ impl PusherModel {
         m.pos = [p1, p2, p3];
         m.vel = [v1, v2, v3];
         m
+    }
+
+    /// This drive with its speed capped at `max_speed_px_s` (px/s) after every substep's PD
+    /// update, as an arm's Cartesian controller caps its reference point.
+    pub fn with_max_speed(mut self, max_speed_px_s: f64) -> PusherModel {
+        self.max_speed_px_s = max_speed_px_s;
+        self
+    }
+
+    /// Speed limit, px/s (infinite: none).
+    pub fn max_speed_px_s(&self) -> f64 {
+        self.max_speed_px_s
     }
 
     /// gym_pusht's drive (`pushbench_planar::constants`): kp 100, kv 20, dt 0.01 s,
@@ -113,11 +136,45 @@ impl PusherModel {
         [axis(0), axis(1)]
     }
 
-    /// One physics substep toward `target` (px): the PD velocity, then the kinematic move
-    /// `p + v·dt` (Chipmunk's integration), bit-identical with the world.
+    /// The velocity the drive sets at the start of a substep: [`PusherModel::pd_velocity`],
+    /// scaled down to the speed limit when it exceeds it. Without a limit, exactly the PD's.
+    #[inline]
+    pub fn drive_velocity(&self, p: Point, v: Point, target: Point) -> Point {
+        let v = self.pd_velocity(p, v, target);
+        if self.max_speed_px_s.is_finite() {
+            let speed = v[0].hypot(v[1]);
+            if speed > self.max_speed_px_s {
+                let k = self.max_speed_px_s / speed;
+                return [v[0] * k, v[1] * k];
+            }
+        }
+        v
+    }
+
+    /// Whether the speed limit binds at some substep of one control step toward `target`.
+    pub fn saturates(&self, s: PusherState, target: Point) -> bool {
+        if !self.max_speed_px_s.is_finite() {
+            return false;
+        }
+        let mut s = s;
+        for _ in 0..self.substeps {
+            let v = self.pd_velocity(s.p, s.v, target);
+            if v[0].hypot(v[1]) > self.max_speed_px_s {
+                return true;
+            }
+            s = PusherState {
+                p: [s.p[0] + v[0] * self.dt_s, s.p[1] + v[1] * self.dt_s],
+                v,
+            };
+        }
+        false
+    }
+
+    /// One physics substep toward `target` (px): the drive's velocity, then the kinematic
+    /// move `p + v·dt` (Chipmunk's integration), bit-identical with the world.
     #[inline]
     pub fn substep(&self, s: PusherState, target: Point) -> PusherState {
-        let v = self.pd_velocity(s.p, s.v, target);
+        let v = self.drive_velocity(s.p, s.v, target);
         PusherState {
             p: [s.p[0] + v[0] * self.dt_s, s.p[1] + v[1] * self.dt_s],
             v,
@@ -143,8 +200,12 @@ impl PusherModel {
         })
     }
 
-    /// One control step toward `target` by the closed-form linear map (see the module docs).
+    /// One control step toward `target` by the closed-form linear map (see the module docs);
+    /// substep by substep for a speed-limited drive.
     pub fn predict(&self, s: PusherState, target: Point) -> PusherState {
+        if self.max_speed_px_s.is_finite() {
+            return self.step(s, target);
+        }
         let [pp, pv, pa] = self.pos;
         let [vp, vv, va] = self.vel;
         let axis = |i: usize| {
@@ -162,8 +223,43 @@ impl PusherModel {
 
     /// The target that best puts the pusher at `p_des` (px) moving at `v_des` (px/s) after one
     /// control step: least squares on the linear map, velocity errors weighted by `w_vel_s2`
-    /// (s²). `w_vel_s2 = 0` is dead-beat on position. Unclamped.
+    /// (s²). `w_vel_s2 = 0` is dead-beat on position. Unclamped. For a speed-limited drive,
+    /// the largest part of that move (from the target that holds the current velocity) that
+    /// keeps under the limit.
     pub fn action_for(&self, s: PusherState, p_des: Point, v_des: Point, w_vel_s2: f64) -> Point {
+        let target = self.linear_action_for(s, p_des, v_des, w_vel_s2);
+        if !self.saturates(s, target) {
+            return target;
+        }
+        // The target where the PD's acceleration is zero: kp·(t − p) = kv·v.
+        let [kp, kv] = self.gains;
+        let hold = [s.p[0] + kv / kp * s.v[0], s.p[1] + kv / kp * s.v[1]];
+        let at = |f: f64| {
+            [
+                hold[0] + f * (target[0] - hold[0]),
+                hold[1] + f * (target[1] - hold[1]),
+            ]
+        };
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..20 {
+            let mid = 0.5 * (lo + hi);
+            if self.saturates(s, at(mid)) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        at(lo)
+    }
+
+    /// [`PusherModel::action_for`] on the linear map alone.
+    fn linear_action_for(
+        &self,
+        s: PusherState,
+        p_des: Point,
+        v_des: Point,
+        w_vel_s2: f64,
+    ) -> Point {
         let [pp, pv, pa] = self.pos;
         let [vp, vv, va] = self.vel;
         let axis = |i: usize| {
@@ -178,16 +274,45 @@ impl PusherModel {
 
     /// The velocity (px/s) the pusher had at `p0` (px) when one control step toward `target`
     /// brought it to `p1` (px): the linear map inverted; `None` when the map does not depend
-    /// on the velocity (a degenerate drive).
+    /// on the velocity (a degenerate drive). A speed-limited drive refines the linear guess
+    /// by Newton steps on the stepped model.
     pub fn infer_velocity(&self, p0: Point, p1: Point, target: Point) -> Option<Point> {
         let [pp, pv, pa] = self.pos;
         if pv.abs() < 1e-12 {
             return None;
         }
-        Some([
+        let mut v = [
             (p1[0] - pp * p0[0] - pa * target[0]) / pv,
             (p1[1] - pp * p0[1] - pa * target[1]) / pv,
-        ])
+        ];
+        if !self.max_speed_px_s.is_finite() {
+            return Some(v);
+        }
+        let end = |v: Point| self.step(PusherState { p: p0, v }, target).p;
+        for _ in 0..8 {
+            let e = end(v);
+            let r = [p1[0] - e[0], p1[1] - e[1]];
+            if r[0].hypot(r[1]) < 1e-9 {
+                break;
+            }
+            // Finite-difference Jacobian of the end position in the start velocity.
+            let h = 1e-3 * (1.0 + v[0].hypot(v[1]));
+            let ex = end([v[0] + h, v[1]]);
+            let ey = end([v[0], v[1] + h]);
+            let j = [
+                [(ex[0] - e[0]) / h, (ey[0] - e[0]) / h],
+                [(ex[1] - e[1]) / h, (ey[1] - e[1]) / h],
+            ];
+            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+            if det.abs() < 1e-12 {
+                break;
+            }
+            v = [
+                v[0] + (j[1][1] * r[0] - j[0][1] * r[1]) / det,
+                v[1] + (j[0][0] * r[1] - j[1][0] * r[0]) / det,
+            ];
+        }
+        Some(v)
     }
 }
 

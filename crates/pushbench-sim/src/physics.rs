@@ -135,7 +135,7 @@ impl PhysicsWorld {
         for _ in 0..self.pusher.substeps() {
             let p = self.space.position(self.agent);
             let v = self.space.velocity(self.agent);
-            let v = self.pusher.pd_velocity(p, v, target);
+            let v = self.pusher.drive_velocity(p, v, target);
             self.space.set_velocity(self.agent, v);
             self.space.step(self.pusher.dt_s());
         }

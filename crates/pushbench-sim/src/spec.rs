@@ -107,6 +107,10 @@ pub struct TaskSpec {
     /// Physics substeps per control step (full).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub substeps: Option<u32>,
+    /// Largest speed of the pusher's drive, px/s (full; arms worlds: the arm's Cartesian
+    /// speed limit; absent: unlimited, as gym_pusht's kinematic disc).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pusher_max_speed: Option<f64>,
     /// Who pushes, in an arms world: `franka` or `ur5e` (absent: the planar world).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub embodiment: Option<String>,
@@ -167,6 +171,7 @@ impl TaskSpec {
             pd_gains: None,
             dt: None,
             substeps: None,
+            pusher_max_speed: None,
             embodiment: None,
             block_height: None,
             table_friction: None,

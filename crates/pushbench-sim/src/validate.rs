@@ -19,7 +19,8 @@
 //!   the body origin (the block must fit the arena).
 //! - `pusher_radius` in (0, [`MAX_PUSHER_RADIUS_PX`]]; `mass`, `moment` finite and positive
 //!   (at most [`MAX_MASS`], [`MAX_MOMENT`]); `friction` finite in [0, [`MAX_FRICTION`]];
-//!   `dt` in (0, [`MAX_DT_S`]] s; `substeps` in 1..=[`MAX_SUBSTEPS`].
+//!   `dt` in (0, [`MAX_DT_S`]] s; `substeps` in 1..=[`MAX_SUBSTEPS`]; `pusher_max_speed` in
+//!   (0, [`MAX_PUSHER_SPEED_PX_S`]] px/s.
 //! - `pd_gains` `[kp, kv]`: finite, kp > 0, kv ≥ 0, and the pusher's PD drive stable at the
 //!   spec's `dt` (gym_pusht's 0.01 s when absent): with a = kp·dt², b = kv·dt, the
 //!   semi-implicit update (v ← v + (kp·e − kv·v)·dt, p ← p + v·dt) is stable iff
@@ -45,6 +46,8 @@ pub const MAX_MOMENT: f64 = 1.0e12;
 pub const MAX_FRICTION: f64 = 100.0;
 /// Longest physics substep accepted, s.
 pub const MAX_DT_S: f64 = 1.0;
+/// Largest pusher speed limit accepted, px/s.
+pub const MAX_PUSHER_SPEED_PX_S: f64 = 1.0e6;
 /// Most physics substeps per control step accepted.
 pub const MAX_SUBSTEPS: u32 = 1000;
 /// Turns whose |sine| is below this count as collinear (a degenerate vertex).
@@ -212,6 +215,7 @@ impl TaskSpec {
             ("pd_gains", self.pd_gains.is_some()),
             ("dt", self.dt.is_some()),
             ("substeps", self.substeps.is_some()),
+            ("pusher_max_speed", self.pusher_max_speed.is_some()),
         ];
         let geometry = [
             ("shape", self.shape.is_some()),
@@ -272,6 +276,9 @@ impl TaskSpec {
         }
         if let Some(dt) = self.dt {
             positive_at_most("dt", dt, MAX_DT_S)?;
+        }
+        if let Some(v) = self.pusher_max_speed {
+            positive_at_most("pusher_max_speed", v, MAX_PUSHER_SPEED_PX_S)?;
         }
         if let Some(n) = self.substeps
             && !(1..=MAX_SUBSTEPS).contains(&n)

@@ -136,6 +136,8 @@ struct Episode {
     radius_px: f64,
     arena: [f64; 4],
     tracker: Option<PusherTracker>,
+    /// See [`crate::pusher::tracking_tolerance_px`], px.
+    tracking_tolerance_px: f64,
     phase: Phase,
     steps: u32,
     /// The spec gave the PD gains (else they are identified).
@@ -277,6 +279,7 @@ impl Episode {
             radius_px,
             arena: spec.arena,
             tracker: None,
+            tracking_tolerance_px: crate::pusher::tracking_tolerance_px(spec),
             phase: Phase::Plan,
             steps: 0,
             gains_given: spec.pd_gains.is_some() && spec.dt.is_some() && spec.substeps.is_some(),
@@ -298,7 +301,7 @@ impl Episode {
         self.pusher_id.observe(pusher);
         match self.tracker.as_mut() {
             Some(t) => t.observe(pusher, &self.twin.pusher),
-            None => self.tracker = Some(PusherTracker::new(pusher)),
+            None => self.tracker = Some(PusherTracker::new(pusher, self.tracking_tolerance_px)),
         }
         self.identify(state);
         self.adopt_inertia();

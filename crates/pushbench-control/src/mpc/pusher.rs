@@ -19,26 +19,30 @@ pub struct PusherTracker {
     pub in_sync: bool,
     predicted: Option<Point>,
     last_obs: Option<Point>,
+    tolerance_px: f64,
 }
 
 impl PusherTracker {
-    /// A tracker for a pusher at rest at `p` (gym_pusht resets the pusher's velocity to 0).
-    pub fn new(p: Point) -> PusherTracker {
+    /// A tracker for a pusher at rest at `p` (gym_pusht resets the pusher's velocity to 0),
+    /// whose model counts as exact while predictions land within `tolerance_px` (px) of the
+    /// observations ([`crate::pusher::tracking_tolerance_px`]).
+    pub fn new(p: Point, tolerance_px: f64) -> PusherTracker {
         PusherTracker {
             position: p,
             velocity: [0.0, 0.0],
             in_sync: true,
             predicted: None,
             last_obs: None,
+            tolerance_px,
         }
     }
 
     /// Feeds a new observed position: keeps the model's velocity when the prediction matched
-    /// (to 1e-6 px), else falls back to a finite-difference estimate.
+    /// (within the tolerance), else falls back to a finite-difference estimate.
     pub fn observe(&mut self, p: Point, model: &PusherModel) {
         if let Some(pred) = self.predicted {
             let err = (pred[0] - p[0]).hypot(pred[1] - p[1]);
-            self.in_sync = err < 1e-6;
+            self.in_sync = err < self.tolerance_px;
             if let (false, Some(prev)) = (self.in_sync, self.last_obs) {
                 let t = model.step_s();
                 self.velocity = [(p[0] - prev[0]) / t, (p[1] - prev[1]) / t];
@@ -68,7 +72,7 @@ mod tests {
     #[test]
     fn the_tracker_knows_the_velocity_while_in_sync_and_differences_when_not() {
         let m = PusherModel::gym_pusht();
-        let mut t = PusherTracker::new([100.0, 100.0]);
+        let mut t = PusherTracker::new([100.0, 100.0], 1e-6);
         t.act([140.0, 100.0], &m);
         let truth = m.step(
             PusherState {

@@ -67,11 +67,12 @@ impl PusherId {
         s.v
     }
 
-    /// Gauss–Newton fit of `(kp, kv)` starting from `prior` (dt and substeps kept).
+    /// Gauss–Newton fit of `(kp, kv)` starting from `prior` (dt, substeps and speed limit kept).
     pub fn fit(&self, prior: &PusherModel) -> PusherModel {
         let [mut kp, mut kv] = prior.gains();
         let make = |kp: f64, kv: f64| {
             PusherModel::new([kp, kv], prior.dt_s(), prior.substeps(), prior.radius_px())
+                .with_max_speed(prior.max_speed_px_s())
         };
         let mut err = self.replay_error(&make(kp, kv));
         for _ in 0..30 {
