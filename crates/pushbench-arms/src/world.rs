@@ -16,6 +16,9 @@ use crate::ik::{IkParams, solve};
 use crate::robot::Robot;
 use crate::scene::{SceneParams, base_pose, flange_to_tip, mjcf, names};
 
+/// The arena's centre, px: where the continuation of [`ArmWorld::ik_for_tip`] starts.
+const ARENA_CENTRE_PX: f64 = 256.0;
+
 /// Physics steps per control step: 10 Hz actions, 2 ms physics.
 pub fn physics_steps_per_action(params: &SceneParams) -> usize {
     (0.1 / params.timestep_s).round() as usize
@@ -128,19 +131,40 @@ impl ArmWorld {
     }
 
     /// Joint angles that put the tip at `tip_px` (pushing height, tool vertical), by IK from
-    /// the robot's posture.
+    /// the robot's posture; where that falls into a local minimum (far corners of the arena
+    /// for the UR5e), by continuation: solving along the straight line from the arena's
+    /// centre, each point seeded by the last.
     pub fn ik_for_tip(&self, tip_px: [f64; 2]) -> Result<Vec<f64>, ArmError> {
         let m = self.robot.model();
-        let target = self.controller.tool_target(tip_px);
-        let s = solve(
-            m,
-            &m.posture_rad,
-            &flange_to_tip(&self.params),
-            &target,
-            &IkParams::default(),
-            2000,
-        );
-        if s.position_error_m > 1e-5 || s.axis_error_rad > 1e-4 {
+        let tool = flange_to_tip(&self.params);
+        let reached =
+            |s: &crate::ik::IkSolution| s.position_error_m <= 1e-5 && s.axis_error_rad <= 1e-4;
+        let at = |p: [f64; 2], seed: &[f64]| {
+            solve(
+                m,
+                seed,
+                &tool,
+                &self.controller.tool_target(p),
+                &IkParams::default(),
+                2000,
+            )
+        };
+        let mut s = at(tip_px, &m.posture_rad);
+        if !reached(&s) {
+            const LEGS: usize = 16;
+            let centre = [ARENA_CENTRE_PX, ARENA_CENTRE_PX];
+            let mut q = m.posture_rad.clone();
+            for k in 0..=LEGS {
+                let f = k as f64 / LEGS as f64;
+                let p = [
+                    centre[0] + f * (tip_px[0] - centre[0]),
+                    centre[1] + f * (tip_px[1] - centre[1]),
+                ];
+                s = at(p, &q);
+                q.clone_from(&s.q_rad);
+            }
+        }
+        if !reached(&s) {
             return Err(ArmError::Invalid(format!(
                 "the tip cannot reach ({:.1}, {:.1}) px with the stick vertical (error {:.2} mm)",
                 tip_px[0],

@@ -141,3 +141,53 @@ fn frames_are_deterministic_and_show_the_scene() {
     assert!(has([119, 136, 153], 40), "no block grey");
     assert!(has([65, 105, 225], 60), "no tip blue");
 }
+
+#[test]
+fn the_spec_states_the_tips_drive_and_it_predicts_the_tip() {
+    use pushbench_planar::pusher::{PusherModel, PusherState};
+    use pushbench_sim::spec::Visibility;
+    for robot in [Robot::Franka, Robot::Ur5e] {
+        let mut e = env(robot, Task::PushT);
+        let spec = e.task_spec(Visibility::Full).unwrap();
+        let (dt, n) = (spec.dt.unwrap(), spec.substeps.unwrap());
+        // One control step is 0.1 s of physics, as in the planar task.
+        assert!((dt * f64::from(n) - 0.1).abs() < 1e-12, "{dt} × {n}");
+        let model = PusherModel::new(spec.pd_gains.unwrap(), dt, n, spec.pusher_radius.unwrap())
+            .with_max_speed(spec.pusher_max_speed.unwrap());
+        // The block far away at the top; the tip sweeps the lower half, fast enough for the
+        // speed limit to bind on the long moves.
+        e.reset_to_state([100.0, 400.0, 256.0, 110.0, 0.0], Some(0))
+            .unwrap();
+        let mut s = PusherState {
+            p: [100.0, 400.0],
+            v: [0.0, 0.0],
+        };
+        let targets = [
+            [420.0, 420.0],
+            [420.0, 300.0],
+            [120.0, 330.0],
+            [300.0, 460.0],
+        ];
+        let (mut worst, mut settled): (f64, f64) = (0.0, 0.0);
+        for target in targets {
+            for _ in 0..6 {
+                let obs = e.step(target).unwrap().obs;
+                s = model.step(s, target);
+                worst = worst.max((obs[0] - s.p[0]).hypot(obs[1] - s.p[1]));
+            }
+            // Slowed down at the end of each move: the lag has all but gone.
+            let obs = e.obs();
+            settled = settled.max((obs[0] - s.p[0]).hypot(obs[1] - s.p[1]));
+        }
+        // The tip follows the modelled reference through the arm's dynamics, a few ms behind:
+        // at most 3.3 mm at the 1 m/s limit, 1.6 mm (UR5e) once slowed down (measured).
+        assert!(worst < 4.0, "{robot:?}: {worst} px");
+        assert!(settled < 2.0, "{robot:?}: {settled} px");
+        assert!(
+            e.task_spec(Visibility::Shape)
+                .unwrap()
+                .pusher_max_speed
+                .is_none()
+        );
+    }
+}

@@ -319,6 +319,7 @@ impl PusherModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::dist;
 
     const S: PusherState = PusherState {
         p: [100.0, 200.0],
@@ -365,6 +366,83 @@ mod tests {
         // With both targets reachable only in position, the weighted fit recovers the action.
         let b = m.action_for(S, n.p, n.v, 1.0);
         assert!((a[0] - b[0]).abs() < 1e-9 && (a[1] - b[1]).abs() < 1e-9);
+    }
+
+    /// An arm's drive: the planar PD at 2 ms physics steps, 50 to a control step, capped at
+    /// 1000 px/s (docs/arms.md).
+    fn arm() -> PusherModel {
+        PusherModel::new(PD_GAINS, 0.002, 50, 15.0).with_max_speed(1000.0)
+    }
+
+    #[test]
+    fn an_infinite_limit_is_gym_pushts_drive_bit_for_bit() {
+        let m = PusherModel::gym_pusht();
+        let u = m.with_max_speed(f64::INFINITY);
+        for target in [[300.0, 120.0], [512.0, 0.0], [-4000.0, 9000.0]] {
+            assert_eq!(m.step(S, target), u.step(S, target));
+            assert_eq!(m.predict(S, target), u.predict(S, target));
+            assert_eq!(
+                m.action_for(S, target, [0.0, 0.0], 0.002),
+                u.action_for(S, target, [0.0, 0.0], 0.002)
+            );
+            assert!(!u.saturates(S, target));
+        }
+    }
+
+    #[test]
+    fn the_limit_caps_every_substep_and_far_targets_saturate() {
+        let m = arm();
+        let far = [512.0, 512.0];
+        assert!(m.saturates(S, far));
+        for s in m.substep_states(S, far) {
+            assert!(s.v[0].hypot(s.v[1]) <= 1000.0 * (1.0 + 1e-12));
+        }
+        // Capped at 1000 px/s, a 0.1 s step covers at most 100 px.
+        let n = m.step(S, far);
+        assert!(dist(n.p, S.p) <= 100.0 + 1e-9);
+        assert_eq!(m.predict(S, far), n);
+        // A near target stays linear: the closed form holds.
+        let near = [105.0, 195.0];
+        assert!(!m.saturates(S, near));
+        let lin = PusherModel::new(PD_GAINS, 0.002, 50, 15.0);
+        assert_eq!(m.step(S, near), lin.step(S, near));
+    }
+
+    #[test]
+    fn actions_keep_under_the_limit_and_land_where_predicted() {
+        let m = arm();
+        // Reachable: dead-beat as without a limit.
+        let a = m.action_for(S, [110.0, 195.0], [0.0, 0.0], 0.0);
+        assert!(!m.saturates(S, a));
+        let n = m.step(S, a);
+        assert!(dist(n.p, [110.0, 195.0]) < 1e-9);
+        // Too far for one step: the largest share of the move that keeps under the limit,
+        // pointing the right way, and its outcome is the model's own prediction.
+        let goal = [400.0, 200.0];
+        let b = m.action_for(S, goal, [0.0, 0.0], 0.0);
+        assert!(!m.saturates(S, b));
+        let n = m.step(S, b);
+        assert!(n.p[0] > S.p[0] + 20.0 && n.p[0] < goal[0]);
+        let top = m
+            .substep_states(S, b)
+            .map(|s| s.v[0].hypot(s.v[1]))
+            .fold(0.0, f64::max);
+        assert!(top > 990.0 && top <= 1000.0, "{top}");
+    }
+
+    #[test]
+    fn velocity_is_inferred_through_the_limit() {
+        let m = arm();
+        let fast = PusherState {
+            p: [100.0, 200.0],
+            v: [600.0, -500.0],
+        };
+        for target in [[150.0, 160.0], [512.0, 0.0]] {
+            let n = m.step(fast, target);
+            let v = m.infer_velocity(fast.p, n.p, target).unwrap();
+            let again = m.step(PusherState { p: fast.p, v }, target);
+            assert!(dist(again.p, n.p) < 1e-6, "{target:?}: {v:?}");
+        }
     }
 
     #[test]

@@ -367,6 +367,18 @@ mod tests {
                 Box::new(|s| s.substeps = Some(MAX_SUBSTEPS + 1)),
             ),
             ("friction", Box::new(|s| s.friction = Some(-0.1))),
+            (
+                "pusher_max_speed",
+                Box::new(|s| s.pusher_max_speed = Some(0.0)),
+            ),
+            (
+                "pusher_max_speed",
+                Box::new(|s| s.pusher_max_speed = Some(f64::NAN)),
+            ),
+            (
+                "pusher_max_speed",
+                Box::new(|s| s.pusher_max_speed = Some(MAX_PUSHER_SPEED_PX_S * 2.0)),
+            ),
             ("pusher_radius", Box::new(|s| s.pusher_radius = Some(0.0))),
             (
                 "pusher_radius",
@@ -473,6 +485,9 @@ mod tests {
         let mut spec = TaskSpec::for_task(Task::Alphabet('B'), Visibility::Shape).unwrap();
         spec.mass = Some(1.0);
         assert!(msg(&spec).starts_with("mass"));
+        let mut spec = TaskSpec::for_task(Task::Alphabet('B'), Visibility::Shape).unwrap();
+        spec.pusher_max_speed = Some(1000.0);
+        assert!(msg(&spec).starts_with("pusher_max_speed"));
         let mut spec = TaskSpec::for_task(Task::Alphabet('B'), Visibility::Blind).unwrap();
         spec.pusher_radius = Some(15.0);
         assert!(msg(&spec).starts_with("pusher_radius"));

@@ -34,7 +34,7 @@ use pushbench_planar::push_model::Inertia;
 use pushbench_planar::pusher::PusherState;
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
-use crate::model::identify::{IdentifyConfig, ReplayFit, Sample};
+use crate::model::identify::{IdentifyConfig, ReplayFit, Sample, SlideId};
 use crate::model::shape::BlockShape;
 use crate::{Action, ControlError, Controller, Observation};
 use face_pushes::ContactLibrary;
@@ -49,6 +49,26 @@ pub struct ContactConfig {
     pub planner: PlannerConfig,
     /// State-machine tunables.
     pub phases: PhaseConfig,
+}
+
+/// How much faster than the slide-limited push speed an approach may move (it slows to its
+/// end, where it meets the block, at the motion limits' deceleration).
+pub const APPROACH_OVER_PUSH_SPEED: f64 = 3.0;
+
+impl ContactConfig {
+    /// The tunables with the push speeds capped so that the block's slide after release,
+    /// as identified so far, stays within [`PhaseConfig::slide_allow_px`]; approaches, which
+    /// touch the block only where they end, may go [`APPROACH_OVER_PUSH_SPEED`] times as fast.
+    fn capped(&self, slide: &SlideId) -> (PlannerConfig, PhaseConfig) {
+        let (mut planner, mut phases) = (self.planner, self.phases);
+        let v = slide.push_speed_limit_px_s(phases.slide_allow_px);
+        planner.push_speed_px_s = planner.push_speed_px_s.min(v);
+        phases.cruise_push_speed_px_s = phases.cruise_push_speed_px_s.min(v);
+        let approach = APPROACH_OVER_PUSH_SPEED * v;
+        planner.approach_speed_px_s = planner.approach_speed_px_s.min(approach);
+        phases.motion.v_max_px_s = phases.motion.v_max_px_s.min(approach);
+        (planner, phases)
+    }
 }
 
 /// What the controller remembers between steps of an episode.
@@ -69,6 +89,9 @@ struct Episode {
     identifier: Option<ReplayFit<ModelState>>,
     /// Disc radius, px.
     radius_px: f64,
+    /// The block's slide after release (none in gym_pusht's world; on a table it caps the
+    /// push speed).
+    slide: SlideId,
     /// What the phase machine did so far.
     stats: Stats,
     /// Trace decisions to stderr (`CONTACT_DEBUG` set at reset).
@@ -202,6 +225,7 @@ impl Episode {
             last_contact: false,
             identifier,
             radius_px: radius,
+            slide: SlideId::from_table_friction(spec.table_friction),
             stats: Stats::default(),
             debug: std::env::var_os("CONTACT_DEBUG").is_some(),
         })
@@ -293,6 +317,10 @@ impl Controller for ContactController {
         }
         let s = ep.estimate(&obs);
         ep.identify(&s);
+        let touching = ep.last_contact || ep.model.gap(&s) < 1.0;
+        ep.slide
+            .observe([s.pose[0], s.pose[1]], touching, ep.model.pusher.step_s());
+        let (plan_cfg, cfg) = self.config.capped(&ep.slide);
         let ctx = Context {
             shape: &ep.shape,
             model: &ep.model,
@@ -300,8 +328,8 @@ impl Controller for ContactController {
             goal: ep.goal,
             goal_pieces: &ep.goal_pieces,
             arena: &ep.arena,
-            plan_cfg: &self.config.planner,
-            cfg: &self.config.phases,
+            plan_cfg: &plan_cfg,
+            cfg: &cfg,
             action_bounds: ep.action_bounds,
             stats: &ep.stats,
             debug: ep.debug,

@@ -45,6 +45,9 @@ pub struct PhaseConfig {
     pub push_while_sliding: f64,
     /// Pusher speed along the normal while far from the goal, px/s.
     pub cruise_push_speed_px_s: f64,
+    /// How far the block may slide on once released, px: caps the push speeds where the
+    /// block slides (a table; [`crate::model::identify::SlideId`]).
+    pub slide_allow_px: f64,
     /// Remaining path below which the push slows to the planner's speed, px (blended over as
     /// much again).
     pub finish_px: f64,
@@ -75,6 +78,7 @@ impl Default for PhaseConfig {
             replan_dev_rad: 0.12,
             push_while_sliding: 0.15,
             cruise_push_speed_px_s: 450.0,
+            slide_allow_px: SLIDE_ALLOW_PX,
             finish_px: 40.0,
             ramp_px_s_per_step: 200.0,
             max_plans_before_reset: 8,
@@ -84,6 +88,9 @@ impl Default for PhaseConfig {
         }
     }
 }
+
+/// Default [`PhaseConfig::slide_allow_px`], px.
+pub const SLIDE_ALLOW_PX: f64 = 2.0;
 
 /// Push steps without the block advancing along the path that end a push, steps.
 pub const PUSH_IDLE_STEPS: u32 = 15;

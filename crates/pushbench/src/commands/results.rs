@@ -79,7 +79,7 @@ const fn row(
 }
 
 /// The README's results table, row by row, with the command behind each.
-const ROWS: [Row; 16] = [
+const ROWS: [Row; 22] = [
     row(
         "Push-T, state",
         "`contact`",
@@ -175,6 +175,42 @@ const ROWS: [Row; 16] = [
         "`dubins-refined`",
         Some(["97.2%", "293.8", "12.15", "90.3%"]),
         Pushbench("eval --task alphabet --controller dubins-refined"),
+    ),
+    row(
+        "Franka Panda, Push-Alphabet, state",
+        "`mpc`",
+        Some(["99.2%", "477.0", "4.10", "90.3%"]),
+        Pushbench("eval --embodiment franka --task alphabet --controller mpc"),
+    ),
+    row(
+        "Franka Panda, Push-Alphabet, state, seeds 100..124",
+        "`mpc`",
+        None,
+        Pushbench("eval --embodiment franka --task alphabet --controller mpc --seeds 100..124"),
+    ),
+    row(
+        "UR5e, Push-Alphabet, state",
+        "`mpc`",
+        None,
+        Pushbench("eval --embodiment ur5e --task alphabet --controller mpc"),
+    ),
+    row(
+        "UR5e, Push-Alphabet, state, seeds 100..124",
+        "`mpc`",
+        None,
+        Pushbench("eval --embodiment ur5e --task alphabet --controller mpc --seeds 100..124"),
+    ),
+    row(
+        "Franka Panda, Push-T, state",
+        "`contact`",
+        None,
+        Pushbench("eval --embodiment franka --controller contact"),
+    ),
+    row(
+        "UR5e, Push-T, state",
+        "`contact`",
+        None,
+        Pushbench("eval --embodiment ur5e --controller contact"),
     ),
 ];
 

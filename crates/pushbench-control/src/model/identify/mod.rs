@@ -1,5 +1,6 @@
 //! Identifying what the `shape` visibility level withholds (the block's centre of gravity and
-//! I/m, the pusher's PD gains) from the observation stream alone.
+//! I/m, the pusher's PD gains), and what no world states (how far the block slides on a
+//! table), from the observation stream alone.
 //!
 //! The starting point of every estimate is the uniform-density prior of
 //! [`super::shape::BlockShape`] (`area_centroid`, `uniform_inertia_ratio_px2`). Two CoG + I/m
@@ -11,17 +12,20 @@
 //! - [`kinematic`]: linear least squares on the quasi-static kinematics of clean
 //!   single-contact steps ([`InertiaId`]; the `mpc` controller's).
 //!
-//! [`pusher_gains`] fits the PD gains by replaying the actions ([`PusherId`]). The Dubins
+//! [`pusher_gains`] fits the PD gains by replaying the actions ([`PusherId`]); [`slide`] the
+//! block's slide after release on a table ([`SlideId`]). The Dubins
 //! adapter's μ probing stays in its room (`dubins::adapter::identify`): it identifies a
 //! parameter of that method's flat model, not of the block.
 
 pub mod kinematic;
 pub mod pusher_gains;
 pub mod replay;
+pub mod slide;
 
 pub use kinematic::InertiaId;
 pub use pusher_gains::PusherId;
 pub use replay::{IdentifyConfig, MAX_SAMPLES, OneStepModel, ReplayFit, Sample};
+pub use slide::SlideId;
 
 use pushbench_planar::push_model::Inertia;
 
