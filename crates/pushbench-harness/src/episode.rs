@@ -7,6 +7,12 @@
 //! records comes from the simulator's ground truth (coverage, pushes, escape), never from the
 //! controller. A [`StepHook`] sees the world after the reset and after every step (for GIF
 //! frames, dataset frames, perception measurements).
+//!
+//! The loop is built from one step core that the web app's live, one-step-per-tick loops
+//! (`pushbench serve`'s Play and Watch) call too: [`observe`] (what a controller sees),
+//! [`guarded`] (a controller call whose errors and panics become failures), [`step_world`]
+//! (one step, a refused action a failure) and [`judge`] (the ending rules). So there is one
+//! definition of when and why an episode ends.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::Instant;
@@ -16,7 +22,7 @@ use pushbench_sim::env::{EnvConfig, Task};
 use pushbench_sim::spec::Visibility;
 
 use crate::error::HarnessError;
-use crate::world::{Embodiment, World, WorldInfo};
+use crate::world::{Embodiment, World, WorldInfo, WorldStep};
 
 /// One episode to run: a task variant and a reset seed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -108,6 +114,19 @@ impl Failure {
         }
     }
 
+    /// The kind alone (the text before any `:`): `timeout`, `escaped`, `controller error`,
+    /// `controller panic`, `invalid action`, `tipped`, `off_table`, `off_arena`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Failure::Timeout => "timeout",
+            Failure::Escaped => "escaped",
+            Failure::Controller(_) => "controller error",
+            Failure::Panic(_) => "controller panic",
+            Failure::InvalidAction(_) => "invalid action",
+            Failure::World(reason) => reason,
+        }
+    }
+
     /// Whether the controller itself broke, so the harness should build a fresh one.
     pub fn controller_broke(&self) -> bool {
         matches!(self, Failure::Controller(_) | Failure::Panic(_))
@@ -118,6 +137,46 @@ impl Failure {
     /// arm tipped over or pushed off).
     pub fn is_controller_fault(&self) -> bool {
         self.controller_broke() || matches!(self, Failure::InvalidAction(_))
+    }
+}
+
+/// How an episode ended: the success rule held, or a [`Failure`] ended it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Ending {
+    /// The success rule holds.
+    Success,
+    /// It ended short of success.
+    Failed(Failure),
+}
+
+impl Ending {
+    /// `success`, or the failure's [`Failure::kind`].
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Ending::Success => "success",
+            Ending::Failed(f) => f.kind(),
+        }
+    }
+
+    /// `success`, or the failure's [`Failure::describe`] (`episodes.csv`'s text).
+    pub fn describe(&self) -> String {
+        match self {
+            Ending::Success => "success".into(),
+            Ending::Failed(f) => f.describe(),
+        }
+    }
+
+    /// Whether it is a success.
+    pub fn is_success(&self) -> bool {
+        matches!(self, Ending::Success)
+    }
+
+    /// The failure, None on success.
+    pub fn failure(self) -> Option<Failure> {
+        match self {
+            Ending::Success => None,
+            Ending::Failed(f) => Some(f),
+        }
     }
 }
 
@@ -268,10 +327,7 @@ fn drive(
     result.act_ms.reserve(limit.min(10_000) as usize);
     result.act_cpu_ms.reserve(limit.min(10_000) as usize);
     loop {
-        let obs = match opts.obs {
-            ObsKind::State => Observation::State(env.obs()),
-            ObsKind::Vision => Observation::Pixels(env.observation_frame(opts.camera_size_px)),
-        };
+        let obs = observe(env, opts.obs, opts.camera_size_px);
         let t = Instant::now();
         let cpu = thread_cpu_ms();
         let action = guarded(|| controller.act(&obs));
@@ -281,9 +337,9 @@ fn drive(
             Ok(a) => a,
             Err(f) => return Some(f),
         };
-        let step = match env.step(action) {
+        let step = match step_world(env, action) {
             Ok(s) => s,
-            Err(e) => return Some(Failure::InvalidAction(e.to_string())),
+            Err(f) => return Some(f),
         };
         if let Some(h) = hook.as_deref_mut() {
             let moment = Moment {
@@ -298,22 +354,47 @@ fn drive(
             };
             h.observe(env, &moment);
         }
-        if step.info.is_success {
-            return None;
-        }
-        match step.info.failure {
-            Some("escaped") => return Some(Failure::Escaped),
-            Some(reason) => return Some(Failure::World(reason)),
-            None => {}
-        }
-        if step.truncated {
-            return Some(Failure::Timeout);
+        if let Some(ending) = judge(&step) {
+            return ending.failure();
         }
     }
 }
 
-/// Runs a controller call, turning errors and panics into failures.
-fn guarded<T>(f: impl FnOnce() -> Result<T, ControlError>) -> Result<T, Failure> {
+/// What a controller of `kind` observes of `world` now: the state, or the camera frame of
+/// `camera_size_px` × `camera_size_px` px.
+pub fn observe(world: &mut World, kind: ObsKind, camera_size_px: usize) -> Observation {
+    match kind {
+        ObsKind::State => Observation::State(world.obs()),
+        ObsKind::Vision => Observation::Pixels(world.observation_frame(camera_size_px)),
+    }
+}
+
+/// One step of `world` toward `action` (px); an action the world refuses (non-finite or
+/// absurd) is [`Failure::InvalidAction`].
+pub fn step_world(world: &mut World, action: Action) -> Result<WorldStep, Failure> {
+    world
+        .step(action)
+        .map_err(|e| Failure::InvalidAction(e.to_string()))
+}
+
+/// The ending rules, in their order of precedence: success, then the world's own ending
+/// (the planar block escaping; an arm's block `tipped`, `off_table`, `off_arena`), then the
+/// step limit. None: the episode goes on.
+pub fn judge(step: &WorldStep) -> Option<Ending> {
+    if step.info.is_success {
+        return Some(Ending::Success);
+    }
+    match step.info.failure {
+        Some("escaped") => Some(Ending::Failed(Failure::Escaped)),
+        Some(reason) => Some(Ending::Failed(Failure::World(reason))),
+        None if step.truncated => Some(Ending::Failed(Failure::Timeout)),
+        None => None,
+    }
+}
+
+/// Runs a controller call (build, reset, act), turning its errors into
+/// [`Failure::Controller`] and its panics into [`Failure::Panic`].
+pub fn guarded<T>(f: impl FnOnce() -> Result<T, ControlError>) -> Result<T, Failure> {
     match catch_unwind(AssertUnwindSafe(f)) {
         Ok(Ok(v)) => Ok(v),
         Ok(Err(e)) => Err(Failure::Controller(e.to_string())),
@@ -416,6 +497,64 @@ mod tests {
             "the tip did not approach the target: {:?} -> {:?}",
             log.0[0].2,
             r.final_state
+        );
+    }
+
+    #[test]
+    fn judge_puts_success_first_then_the_world_then_the_step_limit() {
+        let step = |is_success, failure, truncated| WorldStep {
+            obs: [0.0; 5],
+            reward: 0.0,
+            truncated,
+            info: WorldInfo {
+                pos_agent: [0.0, 0.0],
+                block_pose: [0.0; 3],
+                goal_pose: [0.0; 3],
+                n_contacts: 0,
+                coverage: 0.0,
+                is_success,
+                pushes: 0,
+                failure,
+            },
+        };
+        let failed = |f| Some(Ending::Failed(f));
+        assert_eq!(judge(&step(false, None, false)), None);
+        assert_eq!(
+            judge(&step(true, Some("escaped"), true)),
+            Some(Ending::Success)
+        );
+        assert_eq!(
+            judge(&step(false, Some("escaped"), true)),
+            failed(Failure::Escaped)
+        );
+        assert_eq!(
+            judge(&step(false, Some("tipped"), true)),
+            failed(Failure::World("tipped"))
+        );
+        assert_eq!(judge(&step(false, None, true)), failed(Failure::Timeout));
+        let kinds: Vec<&str> = [
+            Ending::Success,
+            Ending::Failed(Failure::World("off_table")),
+            Ending::Failed(Failure::Controller("x: y".into())),
+            Ending::Failed(Failure::Panic("boom".into())),
+            Ending::Failed(Failure::InvalidAction("nan".into())),
+        ]
+        .iter()
+        .map(Ending::kind)
+        .collect();
+        assert_eq!(
+            kinds,
+            [
+                "success",
+                "off_table",
+                "controller error",
+                "controller panic",
+                "invalid action"
+            ]
+        );
+        assert_eq!(
+            Ending::Failed(Failure::Controller("x: y".into())).describe(),
+            "controller error: x: y"
         );
     }
 

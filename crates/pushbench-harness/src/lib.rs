@@ -15,8 +15,10 @@
 //! world (a Franka Panda or a UR5e pushing on a table in 3-D, `--embodiment`); one loop
 //! serves both.
 //!
-//! Module map: [`episode`] (the runner), [`world`] (the planar or an arms world behind one
-//! interface), [`frames`] (every planar camera frame the harness takes),
+//! Module map: [`episode`] (the runner and its one-step core), [`world`] (the planar or an
+//! arms world behind one interface), [`frames`] (every planar camera frame the harness takes),
+//! [`run_folder`] (the files of an `eval --out` folder: their rows, their text, the one reader
+//! that `pushbench report` and the web app's Browse share),
 //! [`perception`] (perception accuracy against ground truth, on episodes of a scripted
 //! pusher), [`error`] (what can go wrong before an episode starts).
 
@@ -26,10 +28,12 @@ pub mod episode;
 pub mod error;
 pub mod frames;
 pub mod perception;
+pub mod run_folder;
 pub mod world;
 
 pub use episode::{
-    EpisodeKey, EpisodeOptions, EpisodeResult, Failure, Moment, StepHook, Transition, run_episode,
+    Ending, EpisodeKey, EpisodeOptions, EpisodeResult, Failure, Moment, StepHook, Transition,
+    guarded, judge, observe, run_episode, step_world,
 };
 pub use error::HarnessError;
 pub use world::{Embodiment, World, WorldInfo, WorldStep};

@@ -18,7 +18,10 @@ use crate::error::HarnessError;
 use crate::frames::{legacy_state, place_state, render_frame};
 
 /// `--embodiment`: who pushes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
 pub enum Embodiment {
     /// The planar pusher disc (gym_pusht's world).
     #[default]

@@ -1,15 +1,19 @@
 //! What an episode of the web app is (task, seed, visibility, world, embodiment, and for
-//! Watch the controller), how one ends, and the observe → act step of a controller, shared
-//! by Watch (live) and Browse (re-simulated replays).
+//! Watch the controller) and the controller side of a live step, shared by Watch.
 //!
-//! The ending rules are the harness's (docs/harness.md), in its order of precedence:
-//! success, then escape, then the step limit; a controller that errs, panics or returns an
-//! action the simulator rejects ends the episode too.
+//! Episodes run in the harness's [`World`] (the planar world or an arm's) and end by the
+//! harness's rules ([`pushbench_harness::judge`], docs/harness.md): success, then the
+//! world's own ending (escape; an arm's `tipped`, `off_table`, `off_arena`), then the step
+//! limit; a controller that errs, panics or returns an action the world refuses ends the
+//! episode too. The live loops step one step per tick through the harness's step core
+//! ([`pushbench_harness::observe`], [`pushbench_harness::step_world`], [`judge`]); Browse's
+//! replays run whole episodes through [`pushbench_harness::run_episode`].
+//!
+//! [`judge`]: pushbench_harness::judge
 
-use std::panic::{AssertUnwindSafe, catch_unwind};
-
-use pushbench_control::{Action, ControlError, Controller, ObsKind, Observation};
-use pushbench_sim::env::{Env, EnvConfig, Step, Task};
+use pushbench_control::{Action, Controller, ObsKind, Observation};
+use pushbench_harness::{Embodiment, Ending, World, guarded, observe};
+use pushbench_sim::env::{EnvConfig, Task};
 use pushbench_sim::render::Rgb8Image;
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
@@ -27,7 +31,7 @@ pub enum Mode {
 
 /// Which physics. Only gym_pusht's nominal world exists today; perturbed worlds (drawn per
 /// episode) are the next variant, and every place that builds a world goes through
-/// [`make_env`].
+/// [`make_world`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum WorldKind {
     /// gym_pusht-faithful.
@@ -50,28 +54,9 @@ impl WorldKind {
     }
 }
 
-/// Which body pushes. The planar disc today; the 3-D arms get their own variant, their
-/// own scene kind ([`crate::scene::Scene`]'s `embodiment`) and their own drawing on the page.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Embodiment {
-    /// gym_pusht's kinematic disc.
-    Planar,
-}
-
-impl Embodiment {
-    /// Parses `planar`; names the arms still to come in its error.
-    pub fn parse(s: &str) -> Result<Embodiment, String> {
-        match s {
-            "planar" => Ok(Embodiment::Planar),
-            "franka" | "ur5e" => Err(format!("the {s} embodiment is not available yet")),
-            other => Err(format!("unknown embodiment {other:?} (expected planar)")),
-        }
-    }
-
-    /// `planar`.
-    pub fn name(&self) -> &'static str {
-        "planar"
-    }
+/// Parses an embodiment name (`planar`, `franka`, `ur5e`) as the page sends it.
+pub fn parse_embodiment(s: &str) -> Result<Embodiment, String> {
+    Embodiment::parse(s).map_err(|e| e.to_string())
 }
 
 /// One episode's set-up, validated.
@@ -87,7 +72,7 @@ pub struct EpisodeSettings {
     pub visibility: Visibility,
     /// Physics.
     pub world: WorldKind,
-    /// Pusher body.
+    /// Who pushes: the planar disc or an arm.
     pub embodiment: Embodiment,
     /// Controller name (Watch).
     pub controller: String,
@@ -97,72 +82,13 @@ pub struct EpisodeSettings {
     pub speed: u32,
 }
 
-/// The environment of an episode: the task's benchmark configuration in the chosen world.
-pub fn make_env(task: Task, world: WorldKind, embodiment: Embodiment) -> Result<Env, String> {
-    match (world, embodiment) {
-        (WorldKind::Nominal, Embodiment::Planar) => {
-            Env::new(EnvConfig::benchmark(task)).map_err(|e| e.to_string())
+/// The world of an episode: the task's benchmark configuration in the chosen physics and
+/// embodiment.
+pub fn make_world(task: Task, world: WorldKind, embodiment: Embodiment) -> Result<World, String> {
+    match world {
+        WorldKind::Nominal => {
+            World::new(embodiment, EnvConfig::benchmark(task)).map_err(|e| e.to_string())
         }
-    }
-}
-
-/// How an episode ended.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Outcome {
-    /// The success rule holds.
-    Success,
-    /// The block left the arena.
-    Escaped,
-    /// The step limit was reached.
-    Timeout,
-    /// The controller returned an error.
-    ControllerError(String),
-    /// The controller panicked.
-    ControllerPanic(String),
-    /// The simulator rejected the action.
-    InvalidAction(String),
-}
-
-impl Outcome {
-    /// Short kind: `success`, `escaped`, `timeout`, `controller error`, `controller panic`,
-    /// `invalid action` (the page picks its banner by it).
-    pub fn kind(&self) -> &'static str {
-        match self {
-            Outcome::Success => "success",
-            Outcome::Escaped => "escaped",
-            Outcome::Timeout => "timeout",
-            Outcome::ControllerError(_) => "controller error",
-            Outcome::ControllerPanic(_) => "controller panic",
-            Outcome::InvalidAction(_) => "invalid action",
-        }
-    }
-
-    /// The harness's text (`episodes.csv`'s `failure` column; `success` on success).
-    pub fn describe(&self) -> String {
-        match self {
-            Outcome::ControllerError(m)
-            | Outcome::ControllerPanic(m)
-            | Outcome::InvalidAction(m) => format!("{}: {m}", self.kind()),
-            _ => self.kind().to_string(),
-        }
-    }
-
-    /// Whether it is a success.
-    pub fn is_success(&self) -> bool {
-        matches!(self, Outcome::Success)
-    }
-}
-
-/// How a step ended the episode, if it did: success, then escape, then the step limit.
-pub fn step_outcome(step: &Step) -> Option<Outcome> {
-    if step.terminated {
-        Some(Outcome::Success)
-    } else if step.info.escaped {
-        Some(Outcome::Escaped)
-    } else if step.truncated {
-        Some(Outcome::Timeout)
-    } else {
-        None
     }
 }
 
@@ -175,16 +101,17 @@ pub struct ControllerRun {
 
 impl ControllerRun {
     /// Builds controller `name` for `obs` observations (camera frames of `camera_size_px`)
-    /// and resets it with `spec`.
+    /// and resets it with `spec`; a controller that cannot be built or reset ends the
+    /// episode as the harness records it.
     pub fn start(
         name: &str,
         obs: ObsKind,
         camera_size_px: usize,
         spec: &TaskSpec,
-    ) -> Result<ControllerRun, Outcome> {
+    ) -> Result<ControllerRun, Ending> {
         let mut controller =
-            guarded(|| pushbench_control::registry::make(name, obs)).map_err(into_outcome)?;
-        guarded(|| controller.reset(spec)).map_err(into_outcome)?;
+            guarded(|| pushbench_control::registry::make(name, obs)).map_err(Ending::Failed)?;
+        guarded(|| controller.reset(spec)).map_err(Ending::Failed)?;
         Ok(ControllerRun {
             controller,
             obs,
@@ -192,56 +119,28 @@ impl ControllerRun {
         })
     }
 
-    /// Observes `env` (state, or the camera frame) and asks for an
+    /// Observes `world` as the harness does (state, or the camera frame) and asks for an
     /// action; returns it with the frame the controller saw (vision only).
-    pub fn act(&mut self, env: &mut Env) -> Result<(Action, Option<Rgb8Image>), Outcome> {
-        let (obs, frame) = match self.obs {
-            ObsKind::State => (Observation::State(env.obs()), None),
-            ObsKind::Vision => {
-                let f = env.render(self.camera_size_px, false);
-                (Observation::Pixels(f.clone()), Some(f))
-            }
+    pub fn act(&mut self, world: &mut World) -> Result<(Action, Option<Rgb8Image>), Ending> {
+        let obs = observe(world, self.obs, self.camera_size_px);
+        let action = guarded(|| self.controller.act(&obs)).map_err(Ending::Failed)?;
+        let frame = match obs {
+            Observation::Pixels(f) => Some(f),
+            Observation::State(_) => None,
         };
-        let action = guarded(|| self.controller.act(&obs)).map_err(into_outcome)?;
         Ok((action, frame))
     }
 }
 
-/// Steps `env` with `action`, turning a rejected action into [`Outcome::InvalidAction`].
-pub fn step_env(env: &mut Env, action: Action) -> Result<Step, Outcome> {
-    env.step(action)
-        .map_err(|e| Outcome::InvalidAction(e.to_string()))
-}
-
-enum Broke {
-    Error(String),
-    Panic(String),
-}
-
-fn into_outcome(b: Broke) -> Outcome {
-    match b {
-        Broke::Error(m) => Outcome::ControllerError(m),
-        Broke::Panic(m) => Outcome::ControllerPanic(m),
-    }
-}
-
-fn guarded<T>(f: impl FnOnce() -> Result<T, ControlError>) -> Result<T, Broke> {
-    match catch_unwind(AssertUnwindSafe(f)) {
-        Ok(Ok(v)) => Ok(v),
-        Ok(Err(e)) => Err(Broke::Error(e.to_string())),
-        Err(payload) => Err(Broke::Panic(
-            payload
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown panic".into()),
-        )),
-    }
+/// The spec of `world` (already reset) under `visibility`.
+pub fn spec_of(world: &mut World, visibility: Visibility) -> Result<TaskSpec, String> {
+    world.spec(visibility).map_err(|e| e.to_string())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use pushbench_harness::{Failure, judge, step_world};
 
     #[test]
     fn worlds_and_embodiments_name_what_is_missing() {
@@ -251,36 +150,36 @@ mod tests {
                 .unwrap_err()
                 .contains("not available")
         );
-        assert_eq!(Embodiment::parse("planar"), Ok(Embodiment::Planar));
-        assert!(
-            Embodiment::parse("franka")
-                .unwrap_err()
-                .contains("not available")
-        );
-        assert!(Embodiment::parse("x").unwrap_err().contains("unknown"));
+        assert_eq!(parse_embodiment("planar"), Ok(Embodiment::Planar));
+        assert_eq!(parse_embodiment("franka"), Ok(Embodiment::Franka));
+        assert_eq!(parse_embodiment("ur5e"), Ok(Embodiment::Ur5e));
+        assert!(parse_embodiment("x").unwrap_err().contains("unknown"));
     }
 
     #[test]
     fn a_controller_episode_ends_like_the_harness_says() {
         // `hold` never reaches the goal on seed 0: the step limit ends it.
-        let mut env = make_env(Task::PushT, WorldKind::Nominal, Embodiment::Planar).unwrap();
-        env.reset(Some(0));
-        let spec = TaskSpec::new(env.config(), env.goal(), Visibility::Full).unwrap();
+        let mut world = make_world(Task::PushT, WorldKind::Nominal, Embodiment::Planar).unwrap();
+        world.reset(0).unwrap();
+        let spec = spec_of(&mut world, Visibility::Full).unwrap();
         let mut run = ControllerRun::start("hold", ObsKind::State, CAMERA_SIZE_PX, &spec).unwrap();
         let mut end = None;
         while end.is_none() {
-            let (a, frame) = run.act(&mut env).unwrap();
+            let (a, frame) = run.act(&mut world).unwrap();
             assert!(frame.is_none());
-            end = step_outcome(&step_env(&mut env, a).unwrap());
+            end = judge(&step_world(&mut world, a).unwrap());
         }
-        assert_eq!((end, env.steps()), (Some(Outcome::Timeout), 300));
+        assert_eq!(
+            (end, world.steps()),
+            (Some(Ending::Failed(Failure::Timeout)), 300)
+        );
         assert!(matches!(
-            step_env(&mut env, [f64::NAN, 0.0]),
-            Err(Outcome::InvalidAction(_))
+            step_world(&mut world, [f64::NAN, 0.0]),
+            Err(Failure::InvalidAction(_))
         ));
         assert!(matches!(
             ControllerRun::start("nope", ObsKind::State, CAMERA_SIZE_PX, &spec),
-            Err(Outcome::ControllerError(_))
+            Err(Ending::Failed(Failure::Controller(_)))
         ));
     }
 }

@@ -196,7 +196,9 @@ async fn info(State(app): State<Arc<AppState>>) -> Response {
         "tasks": ["push-t", "alphabet"],
         "visibilities": ["full", "shape", "blind"],
         "worlds": [{"name": "nominal", "available": true}, {"name": "perturbed", "available": false}],
-        "embodiments": [{"name": "planar", "available": true}, {"name": "franka", "available": false}, {"name": "ur5e", "available": false}],
+        "embodiments": pushbench_harness::Embodiment::ALL
+            .map(|e| json!({"name": e.name(), "available": true})),
+        "arm_max_speed": crate::session::ARM_MAX_SPEED,
         "record_root": cfg.record_root.display().to_string(),
         "run": app.run.is_some(),
         "limits": {

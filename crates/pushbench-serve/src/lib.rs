@@ -6,12 +6,15 @@
 //! and browse an `eval --out` folder with every episode replayable.
 //!
 //! The simulation never runs in JavaScript: each browser tab gets a session, a thread that
-//! owns its own [`pushbench_sim::env::Env`] and streams states over a WebSocket; the page
-//! only draws them. The page (HTML, JS, CSS) is embedded in the binary.
+//! owns its own [`pushbench_harness::World`] (the planar world, or a Franka's or a UR5e's)
+//! and streams states over a WebSocket; the page only draws them (an arm: shows the frames
+//! the world's renderer made). Every step goes through the harness's step core, so an
+//! episode ends as `pushbench eval`'s does. The page (HTML, JS, CSS) is embedded in the binary.
 //!
 //! Module map: [`config`] (what to serve, and its checks), [`limits`] (message sizes and
 //! rates), [`protocol`] (the WebSocket messages), [`scene`] (what the page draws),
-//! [`episode`] (settings, outcome rules and the controller loop shared by watch and replay),
+//! [`view`] (an arm's frames and the pointer's map onto its table),
+//! [`episode`] (settings, the world, the controller side of a live step),
 //! [`session`] (one tab's world: play and watch), [`recorder`] (appendable datasets),
 //! [`browse`] (run folders: tables, safe files, replays), [`http`] (routes, guards),
 //! [`ws`] (the socket ↔ session bridge), [`page`] (the embedded files).
@@ -26,6 +29,7 @@ pub mod protocol;
 pub mod recorder;
 pub mod scene;
 pub mod session;
+pub mod view;
 pub mod ws;
 
 use std::net::SocketAddr;

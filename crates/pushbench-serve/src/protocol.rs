@@ -14,7 +14,7 @@ use pushbench_sim::env::Task;
 use pushbench_sim::spec::Visibility;
 use serde::{Deserialize, Serialize};
 
-use crate::episode::{Embodiment, EpisodeSettings, Mode, WorldKind};
+use crate::episode::{EpisodeSettings, Mode, WorldKind, parse_embodiment};
 use crate::recorder::RecordStatus;
 use crate::scene::Scene;
 
@@ -42,7 +42,7 @@ pub struct Configure {
     /// `nominal`.
     #[serde(default = "default_world")]
     pub world: String,
-    /// `planar`.
+    /// `planar`, `franka` or `ur5e`.
     #[serde(default = "default_embodiment")]
     pub embodiment: String,
     /// Watch: the controller's name.
@@ -158,7 +158,7 @@ impl Configure {
         }
         let visibility = Visibility::parse(&self.visibility).map_err(|e| e.to_string())?;
         let world = WorldKind::parse(&self.world)?;
-        let embodiment = Embodiment::parse(&self.embodiment)?;
+        let embodiment = parse_embodiment(&self.embodiment)?;
         let controller = self.controller.clone().unwrap_or_else(|| {
             pushbench_control::registry::best_state_controller(task).to_string()
         });
@@ -243,8 +243,12 @@ pub struct FrameMsg {
     pub status: String,
     /// The pointer sequence number the action came from (Play).
     pub seq: u64,
-    /// The camera frame the controller saw, a PNG data URL (Watch, vision).
+    /// A camera frame, a PNG data URL: the one a vision controller saw (Watch), and for an
+    /// arm the calibrated 96 × 96 camera's with every view.
     pub camera: Option<String>,
+    /// An arm's arena view, the overview camera's frame ([`crate::view::VIEW_PX`] px), a PNG
+    /// data URL; None for the planar world (drawn from `obs`) and between an arm's frames.
+    pub view: Option<String>,
 }
 
 /// How an episode ended.
@@ -377,6 +381,12 @@ mod tests {
         let s = ok(r#"{"type":"configure","mode":"play","task":"alphabet","letter":"b","seed":3}"#)
             .unwrap();
         assert_eq!((s.task, s.seed, s.speed), (Task::Alphabet('B'), 3, 1));
+        assert_eq!(s.embodiment, pushbench_harness::Embodiment::Planar);
+        let s = ok(
+            r#"{"type":"configure","mode":"play","task":"push-t","seed":0,"embodiment":"franka"}"#,
+        )
+        .unwrap();
+        assert_eq!(s.embodiment, pushbench_harness::Embodiment::Franka);
         for bad in [
             r#"{"type":"configure","mode":"fly","task":"push-t","seed":1}"#,
             r#"{"type":"configure","mode":"play","task":"alphabet","seed":1}"#,
@@ -385,7 +395,7 @@ mod tests {
             r#"{"type":"configure","mode":"play","task":"push-t","seed":99999999999}"#,
             r#"{"type":"configure","mode":"play","task":"push-t","seed":1,"visibility":"x"}"#,
             r#"{"type":"configure","mode":"play","task":"push-t","seed":1,"world":"perturbed"}"#,
-            r#"{"type":"configure","mode":"play","task":"push-t","seed":1,"embodiment":"ur5e"}"#,
+            r#"{"type":"configure","mode":"play","task":"push-t","seed":1,"embodiment":"kuka"}"#,
             r#"{"type":"configure","mode":"watch","task":"push-t","seed":1,"speed":11}"#,
             r#"{"type":"configure","mode":"watch","task":"push-t","seed":1,"obs":"x"}"#,
         ] {

@@ -26,6 +26,7 @@ use pushbench_demos::{
     ControllerFactory, DatasetWriter, DemosError, Format, VideoSettings, swap_into_place,
     temp_dir_for,
 };
+use pushbench_harness::Embodiment;
 use pushbench_sim::env::Task;
 use pushbench_sim::spec::TaskSpec;
 use serde::{Deserialize, Serialize};
@@ -98,6 +99,9 @@ pub struct RecordedEpisode {
     pub source: String,
     /// `nominal`.
     pub world: String,
+    /// Who pushed (`planar` for recordings made before the arms came to the web app).
+    #[serde(default)]
+    pub embodiment: Embodiment,
     /// Every action, px, in order.
     pub actions: Vec<[f64; 2]>,
     /// Reached the success rule.
@@ -296,13 +300,13 @@ pub fn replay(ep: &RecordedEpisode) -> Result<EpisodeRecord, String> {
             next: 0,
         }) as Box<dyn Controller>)
     });
-    // The live episode ended at its last action (success, escape or the step limit).
-    // The web app plays the planar world only (the arms in the pages are still to come).
+    // The live episode ended at its last action (success, escape, an arm's block tipped or
+    // off the table, or the step limit).
     let rec = record_episode(
         task,
         ep.seed,
         Some(ep.actions.len() as u32),
-        pushbench_harness::Embodiment::Planar,
+        ep.embodiment,
         &factory,
     )
     .map_err(|e| e.to_string())?;
@@ -386,11 +390,18 @@ impl Writer {
             ),
         };
         let format = Format::parse(&header.format).map_err(|e| e.to_string())?;
+        let held = episodes.first().or(new.first()).map(|e| e.embodiment);
         for ep in new {
             if ep.task != header.task {
                 return Err(format!(
                     "dataset {} holds {} episodes; record {} into another dataset",
                     target.name, header.task, ep.task
+                ));
+            }
+            if let Some(held) = held.filter(|&h| h != ep.embodiment) {
+                return Err(format!(
+                    "dataset {} holds {held} episodes; record {} ones into another dataset",
+                    target.name, ep.embodiment
                 ));
             }
         }
@@ -464,6 +475,7 @@ impl Writer {
             "generator": format!("pushbench-serve {}", env!("CARGO_PKG_VERSION")),
             "repo_id": format!("local/{name}"),
             "task": header.task,
+            "embodiment": episodes.first().map(|e| e.embodiment.name()),
             "letters": letters,
             "controller": sources.join(","),
             "sources": sources,

@@ -1,13 +1,16 @@
 //! What the page needs to draw an episode in gym_pusht's look: the fixed geometry once per
-//! episode ([`Scene`]), then one small state per step (the 5-value observation).
+//! episode ([`Scene`]), then one small state per step (the 5-value observation). An arm's
+//! scene carries the same plan of the task (goal, block, arena) plus its overview camera
+//! ([`crate::view::ArmView`]): the page shows the arm's frames and maps the pointer through it.
 //!
 //! The page places the block by transforming [`BlockView`]'s body-frame polygons with the
 //! observed pose (`world = R(θ)·p + (x, y)`, y down), exactly as the world does; the colours
 //! are gym_pusht's (goal LightGreen, block LightSlateGray with its lighter face, pusher
 //! RoyalBlue, walls LightGray, action cross red).
 
+use pushbench_harness::World;
 use pushbench_planar::constants::{PUSHER_RADIUS_PX, WALL_RADIUS_PX, WALLS};
-use pushbench_sim::env::{Env, Task};
+use pushbench_sim::env::Task;
 use pushbench_sim::geometry::Point;
 use pushbench_sim::render::light_color;
 use pushbench_sim::render::{LIGHT_GRAY, LIGHT_GREEN, LIGHT_SLATE_GRAY, MARKER_RED, ROYAL_BLUE};
@@ -15,6 +18,7 @@ use pushbench_sim::spec::TaskSpec;
 use serde::Serialize;
 
 use crate::episode::EpisodeSettings;
+use crate::view::ArmView;
 
 /// The block's polygons in its body frame, px.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -48,7 +52,8 @@ pub struct Palette {
 /// Everything fixed during an episode.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Scene {
-    /// `planar` (the page's drawing is chosen by it; the arms will bring their own).
+    /// `planar`, `franka` or `ur5e`: the page draws the planar world from state and shows
+    /// an arm's frames.
     pub embodiment: &'static str,
     /// `nominal`.
     pub world: &'static str,
@@ -82,6 +87,8 @@ pub struct Scene {
     pub spec: TaskSpec,
     /// Colours.
     pub palette: Palette,
+    /// An arm's overview camera (None for the planar world).
+    pub view: Option<ArmView>,
 }
 
 fn rgb(c: [u8; 4]) -> [u8; 3] {
@@ -102,27 +109,40 @@ fn palette() -> Palette {
 }
 
 impl Scene {
-    /// The scene of `env` (already reset) for an episode set up as `settings`.
-    pub fn of(env: &Env, settings: &EpisodeSettings) -> Result<Scene, String> {
-        let task = env.task();
-        let block = env.block();
-        let pieces = env.world().piece_vertices().to_vec();
+    /// The scene of `world` (already reset) for an episode set up as `settings`.
+    pub fn of(world: &mut World, settings: &EpisodeSettings) -> Result<Scene, String> {
+        let task = world.config().task;
+        let max_steps = world.config().max_steps.unwrap_or(task.default_max_steps());
+        let goal = world.goal();
+        let spec = world.spec(settings.visibility).map_err(|e| e.to_string())?;
+        let (block, pieces, goal_pieces, view) = match world {
+            World::Planar(env) => (
+                env.block(),
+                env.world().piece_vertices().to_vec(),
+                env.goal_pieces().to_vec(),
+                None,
+            ),
+            World::Arm(env) => (
+                env.block(),
+                env.block().pieces.clone(),
+                env.goal_pieces().to_vec(),
+                Some(ArmView::live()),
+            ),
+        };
         let outlines = match task {
             Task::PushT => pieces.clone(),
             Task::Alphabet(_) => std::iter::once(block.exterior.clone())
                 .chain(block.holes.iter().cloned())
                 .collect(),
         };
-        let spec = TaskSpec::new(env.config(), env.goal(), settings.visibility)
-            .map_err(|e| e.to_string())?;
         Ok(Scene {
             embodiment: settings.embodiment.name(),
             world: settings.world.name(),
             task: task.kind_name(),
             letter: task.letter(),
             seed: settings.seed,
-            goal: env.goal(),
-            goal_pieces: env.goal_pieces().to_vec(),
+            goal,
+            goal_pieces,
             block: BlockView { pieces, outlines },
             walls: WALLS.iter().map(|&(a, b)| [a, b]).collect(),
             wall_radius: WALL_RADIUS_PX,
@@ -130,9 +150,10 @@ impl Scene {
             arena: pushbench_sim::env::ARENA,
             success_coverage: task.success_coverage(),
             success_strict: matches!(task, Task::PushT),
-            max_steps: env.config().max_steps.unwrap_or(task.default_max_steps()),
+            max_steps,
             spec,
             palette: palette(),
+            view,
         })
     }
 }
@@ -146,8 +167,9 @@ pub fn place(pose: [f64; 3], p: Point) -> Point {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::episode::{Embodiment, Mode, WorldKind, make_env};
+    use crate::episode::{Mode, WorldKind, make_world};
     use pushbench_control::ObsKind;
+    use pushbench_harness::Embodiment;
     use pushbench_sim::spec::Visibility;
 
     fn settings(task: Task) -> EpisodeSettings {
@@ -168,13 +190,17 @@ mod tests {
     #[test]
     fn observation_pose_places_the_pieces_where_the_world_has_them() {
         for task in [Task::PushT, Task::Alphabet('B'), Task::Alphabet('Q')] {
-            let mut env = make_env(task, WorldKind::Nominal, Embodiment::Planar).unwrap();
-            env.reset(Some(3));
+            let mut world = make_world(task, WorldKind::Nominal, Embodiment::Planar).unwrap();
+            world.reset(3).unwrap();
             for _ in 0..5 {
-                env.step([300.0, 200.0]).unwrap();
+                world.step([300.0, 200.0]).unwrap();
             }
-            let scene = Scene::of(&env, &settings(task)).unwrap();
-            let obs = env.obs();
+            let scene = Scene::of(&mut world, &settings(task)).unwrap();
+            assert!(scene.view.is_none());
+            let obs = world.obs();
+            let World::Planar(env) = &world else {
+                unreachable!()
+            };
             let truth = env.world().block_world_pieces();
             assert_eq!(truth.len(), scene.block.pieces.len());
             for (piece, want) in scene.block.pieces.iter().zip(&truth) {

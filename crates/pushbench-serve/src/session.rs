@@ -4,33 +4,43 @@
 //! Play follows gym_pusht's teleoperation (`PushTEnv.teleop_agent`): nothing moves until the
 //! pointer comes within 30 px of the pusher; from then on, every 100 ms (10 Hz) the world
 //! steps toward the pointer's latest position and the pusher follows with the world's PD
-//! lag. Watch steps a controller at ×1–×10 of that rate. The thread ends, and its world is
-//! freed, when the page's socket closes.
+//! lag. Watch steps a controller at ×1–×10 of that rate (an arm at most ×[`ARM_MAX_SPEED`]).
+//! The thread ends, and its world is freed, when the page's socket closes.
+//!
+//! The world is the harness's [`World`], the planar one or an arm's, and every step goes
+//! through the harness's step core ([`step_world`], then [`judge`] for the ending rules), so
+//! a live episode ends exactly where `pushbench eval`'s would. The planar world is drawn by
+//! the page from the streamed state; an arm's frames come from the world's renderer
+//! ([`crate::view`]), at most one pair every [`ARM_FRAME_INTERVAL_MS`].
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, TrySendError, sync_channel};
 use std::time::{Duration, Instant};
 
-use base64::Engine;
-use pushbench_sim::env::Env;
+use pushbench_harness::{Embodiment, Ending, World, judge, step_world};
 use pushbench_sim::render::Rgb8Image;
 use tokio::sync::mpsc::Sender;
 
 use crate::config::ServeConfig;
-use crate::episode::{
-    CAMERA_SIZE_PX, ControllerRun, EpisodeSettings, Mode, Outcome, make_env, step_env, step_outcome,
-};
+use crate::episode::{CAMERA_SIZE_PX, ControllerRun, EpisodeSettings, Mode, make_world};
 use crate::protocol::{
     ClientMsg, EpisodeEnd, FrameMsg, MAX_SEED, RecordRequest, ServerMsg, SettingsEcho, check_speed,
 };
 use crate::recorder::{Keep, RecordStatus, RecordedEpisode, Recorder, Target};
 use crate::scene::Scene;
+use crate::view::{VIEW_PX, png_data_url, view_url};
 
 /// Distance from the pusher within which the pointer takes it over, px (gym_pusht's 30).
 pub const GRAB_RADIUS_PX: f64 = 30.0;
 /// Control period at ×1, ms (gym_pusht's 10 Hz).
 pub const CONTROL_PERIOD_MS: u64 = 100;
+/// Fastest Watch speed of an arm, × real time: an arm step costs ~12 ms of CPU and its
+/// frames ~5 ms more, so ×2 (20 steps/s) keeps a session near a quarter of a core.
+pub const ARM_MAX_SPEED: u32 = 2;
+/// Shortest time between two frame pairs (arena view and camera) of an arm, ms: at most
+/// 12.5 a second; the frame that ends an episode is always sent.
+pub const ARM_FRAME_INTERVAL_MS: u64 = 80;
 /// Messages from the page queued for a session before further ones are refused.
 pub const INBOX: usize = 256;
 
@@ -129,7 +139,7 @@ enum Status {
     Waiting,
     Running,
     Paused,
-    Ended(Outcome),
+    Ended(Ending),
 }
 
 impl Status {
@@ -145,13 +155,15 @@ impl Status {
 
 struct Live {
     settings: EpisodeSettings,
-    env: Env,
+    env: World,
     status: Status,
     target: Option<[f64; 2]>,
     target_seq: u64,
     actions: Vec<[f64; 2]>,
     controller: Option<ControllerRun>,
     next_tick: Option<Instant>,
+    /// When the last arm frames were sent.
+    last_frames: Option<Instant>,
 }
 
 impl Live {
@@ -232,7 +244,7 @@ impl Session {
                     return self.send(ServerMsg::error(e));
                 }
                 if let Some(l) = self.live.as_mut() {
-                    l.settings.speed = value;
+                    l.settings.speed = speed_for(l.settings.embodiment, value);
                     let soonest = Instant::now() + l.period();
                     if let Some(t) = l.next_tick.as_mut() {
                         *t = (*t).min(soonest);
@@ -245,13 +257,25 @@ impl Session {
         }
     }
 
-    fn start(&mut self, settings: EpisodeSettings) -> Result<(), Gone> {
-        let mut env = match make_env(settings.task, settings.world, settings.embodiment) {
-            Ok(e) => e,
-            Err(e) => return self.send(ServerMsg::error(e)),
+    fn start(&mut self, mut settings: EpisodeSettings) -> Result<(), Gone> {
+        settings.speed = speed_for(settings.embodiment, settings.speed);
+        // The same world again (restart, next seed) is reset, not rebuilt: an arm's MuJoCo
+        // model takes a while to build.
+        let reuse = self.live.take().filter(|l| {
+            let (a, b) = (&l.settings, &settings);
+            (a.task, a.world, a.embodiment) == (b.task, b.world, b.embodiment)
+        });
+        let mut env = match reuse {
+            Some(l) => l.env,
+            None => match make_world(settings.task, settings.world, settings.embodiment) {
+                Ok(e) => e,
+                Err(e) => return self.send(ServerMsg::error(e)),
+            },
         };
-        env.reset(Some(settings.seed));
-        let scene = match Scene::of(&env, &settings) {
+        if let Err(e) = env.reset(settings.seed) {
+            return self.send(ServerMsg::error(e.to_string()));
+        }
+        let scene = match Scene::of(&mut env, &settings) {
             Ok(s) => s,
             Err(e) => return self.send(ServerMsg::error(e)),
         };
@@ -267,6 +291,7 @@ impl Session {
             actions: Vec::new(),
             controller: None,
             next_tick: None,
+            last_frames: None,
             settings,
         };
         let mut failed = None;
@@ -286,18 +311,34 @@ impl Session {
             }
         }
         self.live = Some(live);
-        self.frame(None, None)?;
+        self.frame(None, None, true)?;
         match failed {
             Some(o) => self.end(o),
             None => Ok(()),
         }
     }
 
-    fn frame(&self, action: Option<[f64; 2]>, camera: Option<String>) -> Result<(), Gone> {
-        let Some(l) = self.live.as_ref() else {
+    /// Sends the state; `camera` is the frame a vision controller saw. An arm's frames go
+    /// with it when `force`d or at most every [`ARM_FRAME_INTERVAL_MS`].
+    fn frame(
+        &mut self,
+        action: Option<[f64; 2]>,
+        camera: Option<Rgb8Image>,
+        force: bool,
+    ) -> Result<(), Gone> {
+        let Some(l) = self.live.as_mut() else {
             return Ok(());
         };
-        self.send_frame(ServerMsg::Frame(FrameMsg {
+        let arm = l.settings.embodiment != Embodiment::Planar;
+        let now = Instant::now();
+        let (view, camera) = if arm && (force || frames_due(l.last_frames, now)) {
+            l.last_frames = Some(now);
+            let camera = camera.unwrap_or_else(|| l.env.observation_frame(CAMERA_SIZE_PX));
+            (view_url(&mut l.env, VIEW_PX), png_data_url(&camera))
+        } else {
+            (None, camera.and_then(|f| png_data_url(&f)))
+        };
+        let msg = ServerMsg::Frame(FrameMsg {
             step: l.env.steps(),
             obs: l.env.obs(),
             action,
@@ -306,7 +347,9 @@ impl Session {
             status: l.status.name(),
             seq: l.target_seq,
             camera,
-        }))
+            view,
+        });
+        self.send_frame(msg)
     }
 
     fn pointer(&mut self, x: f64, y: f64, seq: u64) -> Result<(), Gone> {
@@ -334,7 +377,7 @@ impl Session {
             action: target,
         })?;
         if engaged {
-            self.frame(None, None)
+            self.frame(None, None, false)
         } else {
             Ok(())
         }
@@ -355,7 +398,7 @@ impl Session {
             }
             _ => return Ok(()),
         }
-        self.frame(None, None)
+        self.frame(None, None, true)
     }
 
     fn tick(&mut self) -> Result<(), Gone> {
@@ -368,7 +411,7 @@ impl Session {
         }
         let (action, camera) = match l.controller.as_mut() {
             Some(run) => match run.act(&mut l.env) {
-                Ok((a, frame)) => (a, frame.map(|f| png_data_url(&f))),
+                Ok(got) => got,
                 Err(o) => return self.end(o),
             },
             None => {
@@ -376,27 +419,27 @@ impl Session {
                 (l.target.unwrap_or([a[0], a[1]]), None)
             }
         };
-        let step = match step_env(&mut l.env, action) {
+        let step = match step_world(&mut l.env, action) {
             Ok(s) => s,
-            Err(o) => return self.end(o),
+            Err(f) => return self.end(Ending::Failed(f)),
         };
         l.actions.push(action);
         let period = l.period();
         let now = Instant::now();
         l.next_tick = l.next_tick.map(|t| (t + period).max(now));
         // The step that ends the episode carries its final status.
-        let outcome = step_outcome(&step);
-        if let Some(o) = &outcome {
+        let ending = judge(&step);
+        if let Some(o) = &ending {
             l.status = Status::Ended(o.clone());
         }
-        self.frame(Some(action), camera)?;
-        match outcome {
+        self.frame(Some(action), camera, ending.is_some())?;
+        match ending {
             Some(o) => self.end(o),
             None => Ok(()),
         }
     }
 
-    fn end(&mut self, outcome: Outcome) -> Result<(), Gone> {
+    fn end(&mut self, outcome: Ending) -> Result<(), Gone> {
         let Some(l) = self.live.as_mut() else {
             return Ok(());
         };
@@ -406,10 +449,10 @@ impl Session {
         l.next_tick = None;
         l.controller = None;
         let recorded = self.submit(&outcome);
-        let l = self.live.as_ref().expect("checked above");
         if !stepped_frame_said_it {
-            self.frame(None, None)?;
+            self.frame(None, None, true)?;
         }
+        let l = self.live.as_ref().expect("checked above");
         self.send(ServerMsg::EpisodeEnd(EpisodeEnd {
             outcome: outcome.kind(),
             detail: outcome.describe(),
@@ -424,7 +467,7 @@ impl Session {
 
     /// Hands the finished episode to the recorder if recording is on and it qualifies;
     /// says what happened.
-    fn submit(&self, outcome: &Outcome) -> Option<String> {
+    fn submit(&self, outcome: &Ending) -> Option<String> {
         let target = self.record.as_ref()?;
         let l = self.live.as_ref()?;
         if l.actions.is_empty() {
@@ -446,6 +489,7 @@ impl Session {
                 seed: l.settings.seed,
                 source,
                 world: l.settings.world.name().to_string(),
+                embodiment: l.settings.embodiment,
                 actions: l.actions.clone(),
                 success: outcome.is_success(),
                 outcome: outcome.kind().to_string(),
@@ -485,23 +529,35 @@ impl Session {
     }
 }
 
-/// A camera frame as a PNG data URL (what the page shows beside the arena).
-pub fn png_data_url(img: &Rgb8Image) -> String {
-    use image::ImageEncoder;
-    let mut png = Vec::new();
-    let ok = image::codecs::png::PngEncoder::new(&mut png)
-        .write_image(
-            &img.data,
-            img.width as u32,
-            img.height as u32,
-            image::ExtendedColorType::Rgb8,
-        )
-        .is_ok();
-    if !ok {
-        return String::new();
+/// Whether an arm's frames are due at `now`, the last pair having gone at `last`: at most
+/// one pair every [`ARM_FRAME_INTERVAL_MS`].
+pub fn frames_due(last: Option<Instant>, now: Instant) -> bool {
+    last.is_none_or(|t| {
+        now.saturating_duration_since(t) >= Duration::from_millis(ARM_FRAME_INTERVAL_MS)
+    })
+}
+
+/// The Watch speed an embodiment runs at: as asked, an arm at most ×[`ARM_MAX_SPEED`].
+pub fn speed_for(embodiment: Embodiment, asked: u32) -> u32 {
+    match embodiment {
+        Embodiment::Planar => asked,
+        Embodiment::Franka | Embodiment::Ur5e => asked.min(ARM_MAX_SPEED),
     }
-    format!(
-        "data:image/png;base64,{}",
-        base64::engine::general_purpose::STANDARD.encode(png)
-    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_arms_frames_and_speed_are_bounded() {
+        let t0 = Instant::now();
+        let ms = Duration::from_millis;
+        assert!(frames_due(None, t0));
+        assert!(!frames_due(Some(t0), t0 + ms(ARM_FRAME_INTERVAL_MS - 1)));
+        assert!(frames_due(Some(t0), t0 + ms(ARM_FRAME_INTERVAL_MS)));
+        assert_eq!(speed_for(Embodiment::Planar, 10), 10);
+        assert_eq!(speed_for(Embodiment::Franka, 10), ARM_MAX_SPEED);
+        assert_eq!(speed_for(Embodiment::Ur5e, 1), 1);
+    }
 }

@@ -94,7 +94,8 @@ fn the_page_and_its_api_are_served_with_strict_headers() {
     assert!(names.iter().any(|x| x == "ext:python3 p.py"));
     assert_eq!(info["run"], false);
     assert_eq!(info["worlds"][0]["name"], "nominal");
-    assert_eq!(info["embodiments"][1]["available"], false);
+    assert_eq!(info["embodiments"][1]["name"], "franka");
+    assert_eq!(info["embodiments"][1]["available"], true);
     assert_eq!(get(server.addr, "/nope").status, 404);
     // Without --run, Browse says how to start it.
     let r = get(server.addr, "/api/run");

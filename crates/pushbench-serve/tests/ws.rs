@@ -15,18 +15,6 @@ use tokio_tungstenite::tungstenite::Message;
 /// Push-T seed the `contact` controller solves quickly.
 const SEED: u64 = 4;
 
-fn rt() -> tokio::runtime::Runtime {
-    tokio::runtime::Builder::new_current_thread()
-        .enable_all()
-        .build()
-        .unwrap()
-}
-
-fn obs_of(v: &Value) -> [f64; 5] {
-    let a: Vec<f64> = serde_json::from_value(v.clone()).unwrap();
-    a.try_into().unwrap()
-}
-
 /// The `contact` controller's episode on `seed`, run directly: (actions, final coverage).
 fn direct_contact_run(seed: u64) -> (Vec<[f64; 2]>, f64, u32) {
     let mut env = Env::new(EnvConfig::benchmark(Task::PushT)).unwrap();

@@ -4,8 +4,9 @@
 //! the `contact` controller reading the state the page shows) until success, the shown
 //! coverage is checked against what the server wrote, the recorded dataset is read back,
 //! shortcuts and touch work, a vision controller is watched, an `eval --out` run is browsed
-//! and every episode's replay is checked against the run. Screenshots and the measured
-//! pointer-to-drawn-frame latency go to `target/serve-e2e/`.
+//! and every episode's replay is checked against the run, and a Franka is played (its frames
+//! from the world's renderer drawn, the pointer mapped onto its table). Screenshots and the
+//! measured pointer-to-drawn-frame latencies go to `target/serve-e2e/`.
 
 mod common;
 
@@ -96,6 +97,12 @@ async fn screen_of(page: &Page, id: &str, p: [f64; 2]) -> Point {
     let r = js(page, &format!("(() => {{ const r = document.getElementById('{id}').getBoundingClientRect(); return [r.left, r.top, r.width, r.height]; }})()")).await;
     let r: [f64; 4] = serde_json::from_value(r).unwrap();
     Point::new(r[0] + p[0] / 512.0 * r[2], r[1] + p[1] / 512.0 * r[3])
+}
+
+/// Runs the picker assignments `before`, then picks seed [`SEED`] (its change event starts
+/// the episode with every picker's value).
+async fn pick_seed(page: &Page, before: &str) {
+    js(page, &format!("(() => {{ {before} const s = document.getElementById('seed'); s.value = '{SEED}'; s.dispatchEvent(new Event('change')); return 1; }})()")).await;
 }
 
 async fn click(page: &Page, selector: &str) {
@@ -214,7 +221,7 @@ async fn play_record_watch_and_browse_in_a_real_browser() {
     .await;
 
     // ---------- Play: a person whose hand is the contact controller ----------
-    js(&page, &format!("(() => {{ const s = document.getElementById('seed'); s.value = '{SEED}'; s.dispatchEvent(new Event('change')); document.getElementById('rec-name').value = 'e2e'; return 1; }})()")).await;
+    pick_seed(&page, "document.getElementById('rec-name').value = 'e2e';").await;
     wait_for(
         &page,
         &format!("__pb.scene.seed === {SEED} && __pb.frame.status === 'waiting'"),
@@ -389,7 +396,7 @@ async fn play_record_watch_and_browse_in_a_real_browser() {
 
     // ---------- Watch: a vision controller, its camera beside the arena ----------
     click(&page, "#tabs button[data-tab=watch]").await;
-    js(&page, &format!("(() => {{ document.getElementById('controller').value = 'contact'; document.getElementById('obs').value = 'vision'; document.getElementById('speed').value = '10'; const s = document.getElementById('seed'); s.value = '{SEED}'; s.dispatchEvent(new Event('change')); return 1; }})()")).await;
+    pick_seed(&page, "document.getElementById('controller').value = 'contact'; document.getElementById('obs').value = 'vision'; document.getElementById('speed').value = '10';").await;
     let end = wait_for(&page, &format!("__pb.settings.mode === 'watch' && __pb.settings.obs === 'vision' && __pb.scene.seed === {SEED} && __pb.end"), "the watched episode").await;
     assert_eq!(end["outcome"], "success", "{end}");
     let cam = js(&page, "document.getElementById('camera').src.slice(0, 22)").await;
@@ -464,6 +471,79 @@ async fn play_record_watch_and_browse_in_a_real_browser() {
             "seed {seed}: replay {steps} steps, run {want}"
         );
     }
+
+    // ---------- Play a Franka: the world's own frames, the pointer on its table ----------
+    click(&page, "#tabs button[data-tab=play]").await;
+    pick_seed(&page, "document.getElementById('task').value = 'push-t'; document.getElementById('embodiment').value = 'franka';").await;
+    wait_for(
+        &page,
+        &format!("__pb.scene.embodiment === 'franka' && __pb.scene.seed === {SEED} && __pb.frame.status === 'waiting' && __pb.views > 0"),
+        "a Franka frame drawn",
+    )
+    .await;
+    // The arena canvas shows the arm's picture (many colours), not a blank.
+    let colours = js(&page, "(() => { const c = document.getElementById('arena'); const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data; const seen = new Set(); for (let i = 0; i < d.length; i += 4 * 7) seen.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]); return seen.size; })()").await;
+    assert!(colours.as_u64().unwrap() > 50, "{colours} colours drawn");
+    assert_eq!(
+        js(&page, "document.getElementById('camera-box').hidden").await,
+        false
+    );
+    let scene = js(&page, "__pb.scene").await;
+    let h: [[f64; 3]; 3] = serde_json::from_value(scene["view"]["table_to_image"].clone()).unwrap();
+    let view_px = scene["view"]["view_px"].as_f64().unwrap();
+    let rect: [f64; 4] = serde_json::from_value(js(&page, "(() => { const r = document.getElementById('arena').getBoundingClientRect(); return [r.left, r.top, r.width, r.height]; })()").await).unwrap();
+    // Screen point (CSS px) of a planar point on the table, through the view's homography.
+    let on_table = |p: [f64; 2]| {
+        let v = [p[0], p[1], 1.0];
+        let q: Vec<f64> = h
+            .iter()
+            .map(|r| r.iter().zip(v).map(|(a, b)| a * b).sum())
+            .collect();
+        Point::new(
+            rect[0] + q[0] / q[2] / view_px * rect[2],
+            rect[1] + q[1] / q[2] / view_px * rect[3],
+        )
+    };
+    let tip = obs(&js(&page, "__pb.frame.obs").await);
+    page.move_mouse(on_table([tip[0] + 60.0, tip[1]]))
+        .await
+        .unwrap();
+    page.move_mouse(on_table([tip[0], tip[1]])).await.unwrap();
+    wait_for(
+        &page,
+        "__pb.frame.status === 'running'",
+        "the grab of the Franka's tip",
+    )
+    .await;
+    // Pointer moves along a short path; the server's target is the planar point aimed at.
+    for k in 1..=30 {
+        let aim = [tip[0] + 2.0 * k as f64, tip[1] - 1.5 * k as f64];
+        page.move_mouse(on_table(aim)).await.unwrap();
+        let t = wait_for(&page, "__pb.target", "the target").await;
+        tokio::time::sleep(Duration::from_millis(60)).await;
+        if k == 30 {
+            let t: [f64; 2] = serde_json::from_value(t).unwrap();
+            assert!(
+                (t[0] - aim[0]).hypot(t[1] - aim[1]) < 2.0,
+                "{t:?} vs {aim:?}"
+            );
+        }
+    }
+    wait_for(
+        &page,
+        "__pb.latency.view.length >= 5",
+        "arm frames answering the pointer",
+    )
+    .await;
+    wait_for(&page, "__pb.frame.step >= 10", "ten Franka steps").await;
+    screenshot(&page, "play-franka.png").await;
+    let mut view_lat: Vec<f64> =
+        serde_json::from_value(js(&page, "__pb.latency.view").await).unwrap();
+    let arm = serde_json::json!({
+        "pointer_to_drawn_arm_frame_ms": {"n": view_lat.len(), "p50": percentile(&mut view_lat, 0.5), "p95": percentile(&mut view_lat, 0.95), "max": percentile(&mut view_lat, 1.0)},
+    });
+    println!("arm latency: {arm}");
+    std::fs::write(out_dir().join("latency_arm.json"), arm.to_string()).unwrap();
 
     // ---------- Another origin cannot open a session ----------
     let foreign = browser

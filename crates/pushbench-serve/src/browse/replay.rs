@@ -9,15 +9,17 @@
 //! a command by itself).
 
 use pushbench_control::ObsKind;
-use pushbench_sim::env::{Env, EnvConfig, Task};
-use pushbench_sim::spec::{TaskSpec, Visibility};
+use pushbench_harness::{
+    Embodiment, EpisodeKey, EpisodeOptions, Moment, StepHook, World, guarded, run_episode,
+};
+use pushbench_sim::env::Task;
+use pushbench_sim::spec::Visibility;
 use serde::Serialize;
 
 use super::RunFolder;
-use crate::episode::{
-    ControllerRun, Embodiment, EpisodeSettings, Mode, WorldKind, step_env, step_outcome,
-};
+use crate::episode::{EpisodeSettings, Mode, WorldKind};
 use crate::scene::Scene;
+use crate::view::{MAX_REPLAY_FRAMES, REPLAY_VIEW_PX, png_data_url};
 
 /// Longest episode re-simulated, steps (bounds a run folder's `max_steps`).
 pub const MAX_REPLAY_STEPS: u32 = 10_000;
@@ -35,6 +37,13 @@ pub struct Trajectory {
     pub coverage: Vec<f64>,
     /// Pushes counted up to every state.
     pub pushes: Vec<u32>,
+    /// An arm's overview frames ([`REPLAY_VIEW_PX`] px PNG data URLs), at most
+    /// [`MAX_REPLAY_FRAMES`], evenly spaced, the final state's last; empty for the planar
+    /// world (drawn from `states`).
+    pub frames: Vec<String>,
+    /// The state index each of `frames` shows (the page shows the latest at or before the
+    /// scrubber's state).
+    pub frame_states: Vec<usize>,
     /// How the replay ended (the harness's text: `success`, `timeout`, ...).
     pub outcome: String,
     /// Whether steps, success, coverage and final state equal the run's.
@@ -43,6 +52,46 @@ pub struct Trajectory {
     pub mismatch: Option<String>,
     /// The run's GIF of this episode, if it wrote one (a path under the run folder).
     pub video: Option<String>,
+}
+
+/// Records a replayed episode as the harness runs it: the scene at the reset, then every
+/// state, action, coverage and push count, and an arm's frames every `stride` states.
+struct Recorder {
+    settings: EpisodeSettings,
+    stride: usize,
+    scene: Option<Result<Scene, String>>,
+    states: Vec<[f64; 5]>,
+    actions: Vec<[f64; 2]>,
+    coverage: Vec<f64>,
+    pushes: Vec<u32>,
+    frames: Vec<String>,
+    frame_states: Vec<usize>,
+}
+
+impl StepHook for Recorder {
+    fn observe(&mut self, world: &mut World, moment: &Moment<'_>) {
+        if self.scene.is_none() {
+            self.scene = Some(Scene::of(world, &self.settings));
+        }
+        let index = self.states.len();
+        self.states.push(moment.obs);
+        self.coverage.push(moment.info.coverage);
+        self.pushes.push(moment.info.pushes);
+        if let Some(t) = moment.transition {
+            self.actions.push(t.action);
+        }
+        // The world's own ending (success, its failures, the step limit) is the last state.
+        let last = moment.info.is_success
+            || moment.info.failure.is_some()
+            || moment.transition.is_some_and(|t| t.truncated);
+        if world.embodiment() != Embodiment::Planar && (index.is_multiple_of(self.stride) || last) {
+            let frame = world.figure_frame(REPLAY_VIEW_PX);
+            if let Some(url) = png_data_url(&frame) {
+                self.frames.push(url);
+                self.frame_states.push(index);
+            }
+        }
+    }
 }
 
 /// Re-simulates the run's episode (letter, seed); `allowed` says whether its controller may
@@ -80,77 +129,86 @@ pub fn replay(
     }
     let obs = ObsKind::parse(&setup.obs).map_err(|e| e.to_string())?;
     let visibility = Visibility::parse(&setup.visibility).map_err(|e| e.to_string())?;
-    let mut env = Env::new(EnvConfig {
-        task,
-        random_goal: setup.random_goal,
-        max_steps: Some(setup.max_steps),
-    })
-    .map_err(|e| e.to_string())?;
-    env.reset(Some(seed));
+    let embodiment = run.embodiment;
     let settings = EpisodeSettings {
         mode: Mode::Watch,
         task,
         seed,
         visibility,
         world: WorldKind::Nominal,
-        embodiment: Embodiment::Planar,
+        embodiment,
         controller: setup.controller.clone(),
         obs,
         speed: 1,
     };
-    let scene = Scene::of(&env, &settings)?;
-    let spec = TaskSpec::new(env.config(), env.goal(), visibility).map_err(|e| e.to_string())?;
+    let mut controller = guarded(|| pushbench_control::registry::make(&setup.controller, obs))
+        .map_err(|f| {
+            format!(
+                "the run's controller cannot be built here: {}",
+                f.describe()
+            )
+        })?;
+    let opts = EpisodeOptions {
+        obs,
+        visibility,
+        camera_size_px: setup.camera_size_px,
+        random_goal: setup.random_goal,
+        max_steps: Some(setup.max_steps),
+        embodiment,
+    };
+    // An arm's frames: at most MAX_REPLAY_FRAMES - 1 evenly spaced, plus the last state's.
+    let stride = (setup.max_steps as usize + 1).div_ceil(MAX_REPLAY_FRAMES - 1);
+    let mut rec = Recorder {
+        settings,
+        stride: stride.max(1),
+        scene: None,
+        states: Vec::new(),
+        actions: Vec::new(),
+        coverage: Vec::new(),
+        pushes: Vec::new(),
+        frames: Vec::new(),
+        frame_states: Vec::new(),
+    };
+    let result = run_episode(
+        controller.as_mut(),
+        EpisodeKey::new(task, seed),
+        &opts,
+        Some(&mut rec),
+    )
+    .map_err(|e| e.to_string())?;
+    let scene = rec.scene.ok_or("the episode was never reset")??;
+    let outcome = match &result.failure {
+        None => "success".to_string(),
+        Some(f) => f.describe(),
+    };
     let mut t = Trajectory {
         scene,
-        states: vec![env.obs()],
-        actions: Vec::new(),
-        coverage: vec![env.coverage()],
-        pushes: vec![env.pushes()],
-        outcome: String::new(),
+        states: rec.states,
+        actions: rec.actions,
+        coverage: rec.coverage,
+        pushes: rec.pushes,
+        frames: rec.frames,
+        frame_states: rec.frame_states,
+        outcome,
         matches_run: false,
         mismatch: None,
         video: run.video_of(row),
     };
-    let outcome = match ControllerRun::start(&setup.controller, obs, setup.camera_size_px, &spec) {
-        Err(o) => o,
-        Ok(mut ctrl) => loop {
-            let action = match ctrl.act(&mut env) {
-                Ok((a, _)) => a,
-                Err(o) => break o,
-            };
-            let step = match step_env(&mut env, action) {
-                Ok(s) => s,
-                Err(o) => break o,
-            };
-            t.actions.push(action);
-            t.states.push(env.obs());
-            t.coverage.push(env.coverage());
-            t.pushes.push(env.pushes());
-            if let Some(o) = step_outcome(&step) {
-                break o;
-            }
-        },
-    };
-    t.outcome = outcome.describe();
     let mut diffs = Vec::new();
-    let (steps, cov) = (env.steps(), env.coverage());
+    let (steps, cov, last) = (result.steps, result.final_coverage, result.final_state);
     if steps != row.steps {
         diffs.push(format!("{steps} steps (run: {})", row.steps));
     }
-    if outcome.is_success() != row.success {
-        diffs.push(format!(
-            "success {} (run: {})",
-            outcome.is_success(),
-            row.success
-        ));
+    if result.success != row.success {
+        diffs.push(format!("success {} (run: {})", result.success, row.success));
     }
     if cov.to_string() != row.final_coverage.to_string() {
         diffs.push(format!("coverage {cov} (run: {})", row.final_coverage));
     }
     if let Some(fs) = run.final_states.get(&(letter, seed))
-        && fs.state != env.obs()
+        && fs.state != last
     {
-        diffs.push(format!("final state {:?} (run: {:?})", env.obs(), fs.state));
+        diffs.push(format!("final state {last:?} (run: {:?})", fs.state));
     }
     t.matches_run = diffs.is_empty();
     t.mismatch = (!diffs.is_empty()).then(|| diffs.join("; "));

@@ -7,7 +7,7 @@
   const pb = {
     ready: false, info: null, scene: null, settings: null, frame: null, end: null,
     record: null, errors: [], frames: [], target: null,
-    latency: { target: [], physics: [] }, replay: null,
+    latency: { target: [], physics: [], view: [] }, replay: null, views: 0,
   };
   window.__pb = pb;
 
@@ -71,8 +71,73 @@
       ctx.stroke();
     }
   }
-  // One drawing per embodiment: the 3-D arms add theirs here.
-  const drawers = { planar: drawPlanar };
+  // ---------- the arms: frames from the world's renderer ----------
+  // An arm's scene carries its overview camera: H maps the planar arena (px, on the table)
+  // to the view's image (px); its inverse maps the pointer on the picture back to the table.
+  function applyH(h, p) {
+    const x = h[0][0] * p[0] + h[0][1] * p[1] + h[0][2];
+    const y = h[1][0] * p[0] + h[1][1] * p[1] + h[1][2];
+    const w = h[2][0] * p[0] + h[2][1] * p[1] + h[2][2];
+    return [x / w, y / w];
+  }
+  function invert3(m) {
+    const [a, b, c] = m[0], [d, e, f] = m[1], [g, h, i] = m[2];
+    const A = e * i - f * h, B = f * g - d * i, C = d * h - e * g;
+    const det = a * A + b * B + c * C;
+    return [[A / det, (c * h - b * i) / det, (b * f - c * e) / det],
+            [B / det, (a * i - c * g) / det, (c * d - a * f) / det],
+            [C / det, (b * g - a * h) / det, (a * e - b * d) / det]];
+  }
+  // The latest decoded arena view of the live episode, and the pointer seq it answered.
+  let armView = null;
+  function showView(url, seq, acted) {
+    const img = new Image();
+    img.onload = () => {
+      armView = img;
+      pb.views += 1;
+      // Pointer → drawn frame: the first view of a step that acted on this pointer message.
+      if (acted && seq && seq !== drawnViewSeq && sentAt.has(seq)) {
+        drawnViewSeq = seq;
+        pendingViewLatency = sentAt.get(seq);
+      }
+      scheduleDraw();
+    };
+    img.src = url;
+  }
+  let drawnViewSeq = 0, pendingViewLatency = null;
+  // Draws an arm: the view image, then the action target through H.
+  function drawArm(canvas, scene, obs, action, opts) {
+    fitCanvas(canvas);
+    const ctx = canvas.getContext("2d");
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    const img = opts && opts.image;
+    if (img) { ctx.imageSmoothingEnabled = true; ctx.drawImage(img, 0, 0, canvas.width, canvas.height); }
+    else { ctx.fillStyle = "#eee"; ctx.fillRect(0, 0, canvas.width, canvas.height); }
+    const k = canvas.width / scene.view.view_px;
+    const h = scene.view.table_to_image;
+    const p = scene.palette;
+    if (opts && opts.grab) {
+      ctx.strokeStyle = rgb(p.pusher); ctx.lineWidth = 1.5; ctx.setLineDash([5, 5]);
+      ctx.beginPath();
+      for (let i = 0; i <= 48; i++) {
+        const a = (2 * Math.PI * i) / 48;
+        const q = applyH(h, [obs[0] + opts.grab * Math.cos(a), obs[1] + opts.grab * Math.sin(a)]);
+        i ? ctx.lineTo(k * q[0], k * q[1]) : ctx.moveTo(k * q[0], k * q[1]);
+      }
+      ctx.stroke(); ctx.setLineDash([]);
+    }
+    if (action) {
+      const q = applyH(h, action), r = 0.02 * canvas.width;
+      ctx.strokeStyle = rgb(p.marker); ctx.lineWidth = Math.max(2, 0.008 * canvas.width);
+      ctx.beginPath();
+      ctx.moveTo(k * q[0] - r, k * q[1]); ctx.lineTo(k * q[0] + r, k * q[1]);
+      ctx.moveTo(k * q[0], k * q[1] - r); ctx.lineTo(k * q[0], k * q[1] + r);
+      ctx.stroke();
+    }
+  }
+
+  // One drawing per embodiment: the planar world from state, an arm from its frames.
+  const drawers = { planar: drawPlanar, franka: drawArm, ur5e: drawArm };
   function draw(canvas, scene, obs, action, opts) {
     const f = drawers[scene.embodiment];
     if (f) f(canvas, scene, obs, action, opts);
@@ -89,8 +154,9 @@
       const f = pb.frame;
       const waiting = f.status === "waiting";
       const action = tab === "play" && pb.target ? pb.target : f.action;
-      draw($("arena"), pb.scene, f.obs, action, { grab: waiting && pb.info ? pb.info.grab_radius_px : 0 });
+      draw($("arena"), pb.scene, f.obs, action, { grab: waiting && pb.info ? pb.info.grab_radius_px : 0, image: armView });
       const now = performance.now();
+      if (pendingViewLatency !== null) { pushBounded(pb.latency.view, now - pendingViewLatency); pendingViewLatency = null; }
       // Pointer → drawn: the target the server acknowledged, and the state that used it.
       if (ackSeq && sentAt.has(ackSeq)) {
         pushBounded(pb.latency.target, now - sentAt.get(ackSeq));
@@ -116,6 +182,7 @@
     $("hint").textContent = f.status === "waiting" ? "Move the pointer onto the blue pusher to start; it then follows the pointer at 10 Hz." : "";
     $("pause").textContent = f.status === "paused" ? "Resume" : "Pause";
     if (f.camera) { $("camera").src = f.camera; $("camera-box").hidden = false; }
+    if (f.view) showView(f.view, f.seq, !!f.action);
     scheduleDraw();
   }
 
@@ -127,7 +194,11 @@
     $("goal-text").textContent = `(success ${s.success_strict ? ">" : "≥"} ${Math.round(100 * s.success_coverage)} %)`;
     $("spec").textContent = JSON.stringify(s.spec, null, 1);
     $("seed").value = String(s.seed);
-    $("camera-box").hidden = !(msg.settings.mode === "watch" && msg.settings.obs === "vision");
+    const arm = !!s.view;
+    if (!arm) armView = null;
+    $("camera-box").hidden = !(arm || (msg.settings.mode === "watch" && msg.settings.obs === "vision"));
+    $("camera-caption").textContent = arm ? "the arm's calibrated 96×96 camera (what vision controllers see)" : "the 96×96 frame the controller sees";
+    $("speed-out").textContent = "×" + msg.settings.speed;
   }
 
   function showEnd(e) {
@@ -228,6 +299,12 @@
 
   function worldPoint(canvas, e) {
     const r = canvas.getBoundingClientRect();
+    if (pb.scene && pb.scene.view) {
+      // The pointer on the arm's picture, through the inverse of the table's homography.
+      const v = pb.scene.view;
+      const q = [((e.clientX - r.left) / r.width) * v.view_px, ((e.clientY - r.top) / r.height) * v.view_px];
+      return applyH(invert3(v.table_to_image), q);
+    }
     const s = pb.scene ? pb.scene.arena : [0, 0, 512, 512];
     return [s[0] + ((e.clientX - r.left) / r.width) * (s[2] - s[0]), s[1] + ((e.clientY - r.top) / r.height) * (s[3] - s[1])];
   }
@@ -302,7 +379,7 @@
   }
 
   // ---------- Browse ----------
-  let runLoaded = false, replayTimer = null;
+  let runLoaded = false, replayTimer = null, replayImages = [];
   const fmt = (v, d) => (v === null || v === undefined ? "–" : typeof v === "number" ? v.toFixed(d) : String(v));
   function cell(tr, v, cls) { const td = document.createElement("td"); td.textContent = v; if (cls) td.className = cls; tr.appendChild(td); return td; }
 
@@ -315,7 +392,7 @@
     $("browse-empty").hidden = true; $("browse-run").hidden = false;
     $("run-folder").textContent = run.folder;
     const c = run.summary.config || {};
-    $("run-config").textContent = `${c.task} · ${c.controller} · ${c.obs} · visibility ${c.visibility} · seeds ${c.seeds} · step limit ${c.max_steps}` +
+    $("run-config").textContent = `${run.summary.embodiment || "planar"} · ${c.task} · ${c.controller} · ${c.obs} · visibility ${c.visibility} · seeds ${c.seeds} · step limit ${c.max_steps}` +
       (run.replayable ? "" : " — this run's controller is not started here, so its episodes cannot be re-simulated");
     const t = $("summary-table");
     const head = document.createElement("tr");
@@ -361,6 +438,7 @@
     if (!resp.ok) { $("replay").hidden = true; $("replay-wait").hidden = false; $("replay-wait").textContent = t.error; return; }
     $("replay-wait").textContent = "re-simulating…";
     pb.replay = { episode: e, trajectory: t, index: 0 };
+    replayImages = (t.frames || []).map((u) => { const im = new Image(); im.src = u; return im; });
     $("replay").hidden = false;
     $("replay-title").textContent = `${e.letter ? "letter " + e.letter : "Push-T"}, seed ${e.seed}: ${t.outcome}`;
     $("replay-note").textContent = t.matches_run ? "The re-simulation ends exactly as the run recorded." : "⚠ The re-simulation differs from the run: " + t.mismatch;
@@ -378,7 +456,15 @@
     const t = r.trajectory;
     r.index = i;
     $("scrub").value = String(i);
-    draw($("replay-canvas"), t.scene, t.states[i], i > 0 ? t.actions[i - 1] : null);
+    let image = null;
+    if (t.frames && t.frames.length) {
+      // An arm: the latest frame at or before this state.
+      let j = 0;
+      while (j + 1 < t.frame_states.length && t.frame_states[j + 1] <= i) j++;
+      image = replayImages[j];
+      if (!image.complete) image.onload = () => { if (pb.replay && pb.replay.index === i) showReplayStep(i); };
+    }
+    draw($("replay-canvas"), t.scene, t.states[i], i > 0 ? t.actions[i - 1] : null, { image });
     $("replay-readout").textContent = `step ${i} / ${t.states.length - 1} · coverage ${pct(t.coverage[i])} · pushes ${t.pushes[i]}`;
     drawTimeline(t, i);
   }

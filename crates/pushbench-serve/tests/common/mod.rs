@@ -13,6 +13,20 @@ use pushbench_serve::{BoundServer, ServeConfig};
 use serde_json::Value;
 use tokio_tungstenite::tungstenite::Message;
 
+/// A runtime for a test's client side.
+pub fn rt() -> tokio::runtime::Runtime {
+    tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .unwrap()
+}
+
+/// A streamed `[ax, ay, bx, by, θ]` state.
+pub fn obs_of(v: &Value) -> [f64; 5] {
+    let a: Vec<f64> = serde_json::from_value(v.clone()).unwrap();
+    a.try_into().unwrap()
+}
+
 /// A running test server.
 pub struct TestServer {
     pub addr: SocketAddr,

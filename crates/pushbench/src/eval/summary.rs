@@ -9,30 +9,8 @@ use serde::{Deserialize, Serialize};
 
 use super::metrics::{EpisodeStats, Metrics, by_letter, failure_counts, percentile};
 
-/// How a run was set up (what a reader needs to reproduce it).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RunConfig {
-    /// `push-t` or `alphabet`.
-    pub task: String,
-    /// The letters of an alphabet run (empty for Push-T).
-    pub letters: Vec<String>,
-    /// The seed range, `A..B` with both ends included.
-    pub seeds: String,
-    /// The controller name.
-    pub controller: String,
-    /// `state` or `vision`.
-    pub obs: String,
-    /// `full`, `shape` or `blind`.
-    pub visibility: String,
-    /// Camera frame side of vision observations, px.
-    pub camera_size_px: usize,
-    /// Randomized goals.
-    pub random_goal: bool,
-    /// The step limit of every episode.
-    pub max_steps: u32,
-    /// Worker threads.
-    pub jobs: usize,
-}
+/// How a run was set up: the run folder's type, shared with its readers.
+pub use pushbench_harness::run_folder::RunConfig;
 
 /// The summary object (its first keys are the contract's, docs/contracts.md).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
