@@ -21,7 +21,7 @@ use serde::Serialize;
 use crate::episode::CAMERA_SIZE_PX;
 
 /// Side of the live arena view (the overview camera), px: 320² RGB is 300 KB raw, a PNG of
-/// ~40–120 KB, at most 10 a second.
+/// ~15–40 KB (the scene is mostly flat colour), at most 12.5 a second.
 pub const VIEW_PX: usize = 320;
 /// Side of a Browse replay's frames, px (one per replayed state, up to
 /// [`MAX_REPLAY_FRAMES`]).

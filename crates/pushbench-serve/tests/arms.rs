@@ -130,10 +130,19 @@ fn watching_a_ur5e_ends_where_the_harness_episode_ends() {
         ..EpisodeOptions::state()
     };
     let truth = run_episode(hold.as_mut(), EpisodeKey::new(Task::PushT, 0), &opts, None).unwrap();
-    let server = start("arm-watch", |_, _| {});
+    let root = scratch("arm-record");
+    let server = start("arm-watch", |cfg, _| cfg.record_root = root.clone());
     rt().block_on(async {
         let mut ws = ws_connect(server.addr).await;
         ws_until(&mut ws, "hello").await;
+        // Recording on, every episode kept: the arm's episode goes into a dataset.
+        ws_send(
+            &mut ws,
+            &json!({"type": "record", "on": true, "dataset": "arm", "format": "lerobot",
+                    "keep": "all"}),
+        )
+        .await;
+        ws_until(&mut ws, "record").await;
         // ×10 asked; an arm runs at ×2 at most (an arm step is ~12 ms of CPU).
         ws_send(
             &mut ws,
@@ -164,7 +173,25 @@ fn watching_a_ur5e_ends_where_the_harness_episode_ends() {
         assert!(last["view"].is_string());
         assert_eq!(decode(&last["view"]).0, VIEW_PX as u32);
         assert_eq!(decode(&last["camera"]).0, 96);
+        // The recording replayed the actions in the UR5e's world and ended as live.
+        assert_eq!(end["recorded"], "writing");
+        let (r, _) = ws_until(&mut ws, "record").await;
+        assert_eq!(r["episodes"], 1, "{r}");
+        assert_eq!(r["frames"].as_u64(), Some(u64::from(truth.steps)));
     });
+    let sidecar = std::fs::read_to_string(root.join("arm/pushbench_recording.jsonl")).unwrap();
+    let line: Value = serde_json::from_str(sidecar.lines().nth(1).unwrap()).unwrap();
+    assert_eq!(line["embodiment"], "ur5e");
+    assert_eq!(line["final_coverage"].as_f64(), Some(truth.final_coverage));
+    let manifest: Value = serde_json::from_str(
+        &std::fs::read_to_string(root.join("arm/pushbench_manifest.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(
+        manifest["episodes"][0]["length"].as_u64(),
+        Some(u64::from(truth.steps))
+    );
+    let _ = std::fs::remove_dir_all(&root);
 }
 
 #[test]
