@@ -10,7 +10,9 @@ Importing the package registers two gymnasium environments:
 
 ``gym.make_vec(id, num_envs=N)`` builds :class:`PushBenchVectorEnv`, which steps all N
 environments on Rust threads. :class:`Controller` runs pushbench's procedural controllers on
-any observation in gym_pusht's format.
+any observation in gym_pusht's format. :func:`evaluate` runs a batched policy (a LeRobot
+pretrained policy, or any callable) the way ``lerobot-eval`` does and reports the paper's
+metrics next to LeRobot's.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from __future__ import annotations
 from pushbench._pushbench import ACTION_LIMIT_PX, RENDER_AVAILABLE, __version__
 from pushbench.controller import Controller, controller_names, task_spec
 from pushbench.envs import PushAlphabetEnv, PushBenchEnv, PushTEnv
+from pushbench.evaluation import BatchPolicy, EvaluationError, evaluate
 from pushbench.registration import register_envs
 from pushbench.vector import PushAlphabetVectorEnv, PushBenchVectorEnv, PushTVectorEnv
 
@@ -25,6 +28,8 @@ register_envs()
 
 __all__ = [
     "ACTION_LIMIT_PX",
+    "BatchPolicy",
+    "EvaluationError",
     "RENDER_AVAILABLE",
     "Controller",
     "PushAlphabetEnv",
@@ -35,6 +40,7 @@ __all__ = [
     "PushTVectorEnv",
     "__version__",
     "controller_names",
+    "evaluate",
     "register_envs",
     "task_spec",
 ]
