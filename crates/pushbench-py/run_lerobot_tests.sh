@@ -1,10 +1,9 @@
 #!/usr/bin/env bash
-# The LeRobot parity tests: builds a venv with lerobot + torch + gym_pusht
-# (requirements-lerobot.txt), installs the pushbench package into it, and runs
-# tests_lerobot/ (trains tiny diffusion and ACT policies on a `pushbench demos` dataset, then
-# checks that `pushbench eval --controller lerobot:...` and `pushbench.evaluate` give
-# lerobot-eval's episodes on gym_pusht). Idempotent: the venv is reused, requirements are
-# reinstalled only when requirements-lerobot.txt changes.
+# The LeRobot parity tests: run_tests.sh with its own venv holding lerobot + torch + gym_pusht
+# (requirements-lerobot.txt; a few minutes to install the first time) and the tests of
+# tests_lerobot/, which train tiny diffusion and ACT policies on a `pushbench demos` dataset
+# and check that `pushbench eval --controller lerobot:...` and `pushbench.evaluate` give
+# lerobot-eval's episodes on gym_pusht.
 #
 #   crates/pushbench-py/run_lerobot_tests.sh [pytest args...]
 #
@@ -17,37 +16,18 @@ set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/../.." && pwd)"
-venv="${PUSHBENCH_LEROBOT_VENV:-$repo/.venv/lerobot}"
-python="${PYTHON:-python3}"
-
-if [ ! -x "$venv/bin/python" ]; then
-    echo "run_lerobot_tests.sh: creating $venv"
-    mkdir -p "$(dirname "$venv")"
-    "$python" -m venv "$venv"
-fi
-
-requirements="$here/requirements-lerobot.txt"
-stamp="$venv/.pushbench-requirements"
-if ! cmp -s "$requirements" "$stamp"; then
-    echo "run_lerobot_tests.sh: installing lerobot, torch and gym_pusht (a few minutes)"
-    "$venv/bin/python" -m pip install --quiet --upgrade pip
-    "$venv/bin/python" -m pip install --quiet -r "$requirements"
-    cp "$requirements" "$stamp"
-fi
-
-echo "run_lerobot_tests.sh: building and installing pushbench"
-PATH="$venv/bin:$PATH" "$venv/bin/python" -m pip install --quiet --no-build-isolation \
-    --no-deps --force-reinstall "$here"
+export PUSHBENCH_VENV="${PUSHBENCH_LEROBOT_VENV:-$repo/.venv/lerobot}"
+export PUSHBENCH_REQUIREMENTS="$here/requirements-lerobot.txt"
 
 export PUSHBENCH="${PUSHBENCH:-$repo/target/release/pushbench}"
 if [ ! -x "$PUSHBENCH" ]; then
     (cd "$repo" && cargo build --release -p pushbench)
 fi
-# `pushbench eval --controller lerobot:...` runs the policy in this Python.
-export PUSHBENCH_PYTHON="$venv/bin/python"
-export PATH="$venv/bin:$PATH"
-# No hub access in tests: everything is local.
+# `pushbench eval --controller lerobot:...` runs the policy in this venv's Python, and the
+# tests call lerobot-train / lerobot-eval from it.
+export PUSHBENCH_PYTHON="$PUSHBENCH_VENV/bin/python"
+export PATH="$PUSHBENCH_VENV/bin:$PATH"
+# Everything is local: no hub.
 export HF_HUB_OFFLINE=1
 
-cd "$here"
-exec "$venv/bin/python" -m pytest tests_lerobot "$@"
+exec "$here/run_tests.sh" tests_lerobot "$@"

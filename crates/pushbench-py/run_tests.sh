@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Builds the pushbench Python package into a virtual environment and runs its pytest suite
 # (which compares against the real gym_pusht). Idempotent and incremental: the venv is reused
-# (requirements are reinstalled only when requirements-test.txt changes) and maturin builds in
+# (requirements are reinstalled only when the requirements file changes) and maturin builds in
 # the workspace's target/ directory.
 #
 #   crates/pushbench-py/run_tests.sh [pytest args...]
 #
 # Environment:
-#   PUSHBENCH_VENV   the venv to use (default: <repo>/.venv/pushbench-py, git-ignored)
-#   PYTHON           the interpreter that creates it (default: python3)
+#   PUSHBENCH_VENV          the venv to use (default: <repo>/.venv/pushbench-py, git-ignored)
+#   PUSHBENCH_REQUIREMENTS  what it installs (default: requirements-test.txt beside this script)
+#   PYTHON                  the interpreter that creates it (default: python3)
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -22,7 +23,7 @@ if [ ! -x "$venv/bin/python" ]; then
     "$python" -m venv "$venv"
 fi
 
-requirements="$here/requirements-test.txt"
+requirements="${PUSHBENCH_REQUIREMENTS:-$here/requirements-test.txt}"
 stamp="$venv/.pushbench-requirements"
 if ! cmp -s "$requirements" "$stamp"; then
     echo "run_tests.sh: installing test requirements"

@@ -138,9 +138,11 @@ def test_broken_checkpoints_get_clear_errors(diffusion, tmp_path):
         assert message in p.stderr and "Traceback" not in p.stderr, p.stderr[-3000:]
 
 
-def test_observation_kind_is_checked(diffusion, tmp_path):
-    p = pushbench_eval(diffusion, tmp_path / "out", "--obs", "state", "--seeds", "0", "--max-steps", "2")
-    assert p.returncode != 0 and "takes camera images" in p.stderr, p.stderr[-3000:]
+def test_observation_kind_is_checked(diffusion):
+    import pushbench
+
+    with pytest.raises(pushbench.EvaluationError, match="takes camera images"):
+        pushbench.evaluate(str(diffusion), obs_type="state", seeds="0", max_steps=2)
 
 
 def test_eval_cli_without_lerobot_says_what_to_install(diffusion, tmp_path):

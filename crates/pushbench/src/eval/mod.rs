@@ -6,6 +6,7 @@
 //! the curriculum go through [`evaluate`] too.
 
 pub mod episode;
+pub mod lerobot;
 pub mod metrics;
 pub mod output;
 pub mod runner;
@@ -79,8 +80,9 @@ impl VisibilityArg {
 /// Options shared by `eval`, `practice` and `exam`.
 #[derive(Debug, Clone, Args)]
 pub struct RunArgs {
-    /// Controller: a built-in name or ext:"CMD ARGS" (a program speaking the JSON-lines
-    /// policy protocol) [default: the best registered state controller].
+    /// Controller: a built-in name, ext:"CMD ARGS" (a program speaking the JSON-lines
+    /// policy protocol) or lerobot:PATH (a LeRobot pretrained policy folder or hub id, run in
+    /// $PUSHBENCH_PYTHON) [default: the best registered state controller].
     #[arg(long)]
     pub controller: Option<String>,
     /// What the controller observes.
@@ -116,6 +118,14 @@ pub struct RunArgs {
     /// Print only the summary JSON object.
     #[arg(long)]
     pub json: bool,
+    /// lerobot:PATH only: environments per inference batch (lerobot-eval's
+    /// --eval.batch_size) [default: min(50, seeds)].
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=4096))]
+    pub batch_size: Option<u32>,
+    /// lerobot:PATH only: torch device (lerobot-eval's --policy.device) [default: the
+    /// policy config's].
+    #[arg(long)]
+    pub device: Option<String>,
 }
 
 /// Arguments of `pushbench eval`.
@@ -169,7 +179,13 @@ pub fn evaluate(sel: &Selection, args: &RunArgs) -> anyhow::Result<Evaluation> {
         .controller
         .clone()
         .unwrap_or_else(|| registry::best_state_controller(first_task(sel)).to_string());
-    registry::validate_name(&controller).context("--controller")?;
+    let lerobot_policy = controller.strip_prefix(lerobot::PREFIX).map(str::to_string);
+    if lerobot_policy.is_none() {
+        registry::validate_name(&controller).context("--controller")?;
+        if args.batch_size.is_some() || args.device.is_some() {
+            bail!("--batch-size and --device apply to --controller lerobot:PATH only");
+        }
+    }
     let per_letter = (sel.seeds.last - sel.seeds.first).saturating_add(1);
     let letters = sel.letters.as_ref().map_or(1, |l| l.len() as u64);
     if per_letter.saturating_mul(letters) > MAX_EPISODES {
@@ -236,7 +252,17 @@ pub fn evaluate(sel: &Selection, args: &RunArgs) -> anyhow::Result<Evaluation> {
         video,
         progress: !args.json && std::io::stdout().is_terminal(),
     };
-    let outcome = runner::run(&plan)?;
+    let (outcome, lerobot_run) = match &lerobot_policy {
+        Some(policy) => {
+            let options = lerobot::LerobotOptions {
+                batch_size: args.batch_size,
+                device: args.device.clone(),
+            };
+            let lr = lerobot::run(policy, sel, &plan, &options)?;
+            (lr.outcome, Some((lr.obs, lr.eval_info)))
+        }
+        None => (runner::run(&plan)?, None),
+    };
     let task_kind = if sel.letters.is_some() {
         "alphabet"
     } else {
@@ -252,7 +278,9 @@ pub fn evaluate(sel: &Selection, args: &RunArgs) -> anyhow::Result<Evaluation> {
             .collect(),
         seeds: sel.seeds.to_string(),
         controller,
-        obs: opts.obs.name().to_string(),
+        obs: lerobot_run
+            .as_ref()
+            .map_or_else(|| opts.obs.name().to_string(), |(obs, _)| obs.clone()),
         visibility: opts.visibility.name().to_string(),
         camera_size_px: opts.camera_size_px,
         random_goal: opts.random_goal,
@@ -269,6 +297,11 @@ pub fn evaluate(sel: &Selection, args: &RunArgs) -> anyhow::Result<Evaluation> {
         let states = output::final_states(task_kind, opts.random_goal, &outcome.results);
         output::write_all(dir, &summary, &rows, &states)?;
         written.extend(["summary.json", "episodes.csv", "final_states.json"].map(|f| dir.join(f)));
+        if let Some((_, info)) = &lerobot_run {
+            let path = dir.join("eval_info.json");
+            crate::atomic::write(&path, &serde_json::to_vec_pretty(info)?)?;
+            written.push(path);
+        }
         let tiles = tiles_of(&rows, &states);
         written.extend(write_figures(dir, &summary, &tiles, &mut warnings)?);
         if let Some(v) = &plan.video {

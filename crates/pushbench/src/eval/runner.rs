@@ -79,7 +79,8 @@ pub fn video_name(key: &EpisodeKey) -> String {
     }
 }
 
-fn label(key: &EpisodeKey) -> String {
+/// An episode's name in messages and video headers: `T seed 7`, `B seed 7`.
+pub fn label(key: &EpisodeKey) -> String {
     match key.letter {
         Some(l) => format!("{l} seed {}", key.seed),
         None => format!("T seed {}", key.seed),
