@@ -315,3 +315,99 @@ fn replay_video(
         )
     }))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eval::episode::EpisodeOptions;
+    use pushbench_control::ObsKind;
+    use pushbench_sim::spec::Visibility;
+
+    fn plan(keys: Vec<EpisodeKey>) -> RunPlan {
+        RunPlan {
+            keys,
+            opts: EpisodeOptions {
+                obs: ObsKind::State,
+                visibility: Visibility::Full,
+                camera_size_px: 96,
+                random_goal: false,
+                max_steps: Some(5),
+            },
+            controller: "lerobot:x".into(),
+            ext_timeout: std::time::Duration::from_secs(1),
+            jobs: 1,
+            video: None,
+            progress: false,
+        }
+    }
+
+    fn episode(letter: Option<&str>, seed: u64, failure: Option<&str>) -> PyEpisode {
+        PyEpisode {
+            letter: letter.map(str::to_string),
+            seed,
+            success: failure.is_none(),
+            steps: 5,
+            pushes: 1,
+            final_coverage: 0.5,
+            reset_coverage: 0.1,
+            failure: failure.map(str::to_string),
+            final_state: [1.0, 2.0, 3.0, 4.0, 0.5],
+            goal: [256.0, 256.0, 0.785],
+            wall_ms: 1.0,
+            act_ms: vec![0.1; 5],
+            actions: None,
+        }
+    }
+
+    #[test]
+    fn failures_map_to_the_harness_kinds() {
+        assert_eq!(failure_of("timeout"), Failure::Timeout);
+        assert_eq!(failure_of("escaped"), Failure::Escaped);
+        assert_eq!(
+            failure_of("invalid action: [nan, 1.0]"),
+            Failure::InvalidAction("[nan, 1.0]".into())
+        );
+        assert_eq!(failure_of("odd"), Failure::Controller("odd".into()));
+    }
+
+    #[test]
+    fn episodes_come_back_in_the_plan_order_and_missing_ones_are_errors() {
+        let keys = vec![
+            EpisodeKey {
+                letter: Some('B'),
+                seed: 0,
+            },
+            EpisodeKey {
+                letter: Some('Q'),
+                seed: 0,
+            },
+        ];
+        let py = || PyResult {
+            config: PyConfig {
+                obs: "vision".into(),
+            },
+            wall_s: 1.0,
+            lerobot: serde_json::json!({"overall": {}}),
+            episode_results: vec![
+                episode(Some("Q"), 0, Some("timeout")),
+                episode(Some("B"), 0, None),
+            ],
+        };
+        let out = outcome_of(py(), &plan(keys.clone())).unwrap();
+        let got: Vec<_> = out.outcome.results.iter().map(|r| r.key).collect();
+        assert_eq!(got, keys);
+        assert!(out.outcome.results[0].success);
+        assert_eq!(out.outcome.results[1].failure, Some(Failure::Timeout));
+        assert_eq!(out.obs, "vision");
+        let mut more = keys;
+        more.push(EpisodeKey {
+            letter: Some('Z'),
+            seed: 3,
+        });
+        let err = outcome_of(py(), &plan(more)).unwrap_err();
+        assert!(
+            format!("{err:#}").contains("no episode Z seed 3"),
+            "{err:#}"
+        );
+    }
+}
