@@ -46,7 +46,7 @@ fn reset_places_the_planar_draw() {
 
 #[test]
 fn a_drawn_start_inside_the_block_is_moved_clear() {
-    let block = Task::Alphabet('O').block().unwrap();
+    let block = pushbench_sim::block::for_task(Task::Alphabet('O')).unwrap();
     let pose = [256.0, 256.0, 0.3];
     for tip in [
         [256.0, 256.0],

@@ -1,13 +1,19 @@
-//! The JSON-lines policy protocol of DESIGN.md, both directions, in one place.
+//! The JSON-lines policy protocol of docs/contracts.md, both directions, in one place.
 //!
 //! The harness's [`crate::external::ExternalController`] writes requests and reads replies;
 //! `pushbench policy` reads requests and writes replies. Keeping both here means the two
 //! sides cannot drift apart. One request per line, one reply per request:
 //!
 //! - `{"reset": {"task": "push-t" | "alphabet", "letter": "B", "visibility": "full",
-//!   "obs": "state" | "vision", "spec": {...}}}` → `{"ok": true}`
+//!   "obs": "state" | "vision", "embodiment": "planar" | "franka" | "ur5e", "spec": {...}}}`
+//!   → `{"ok": true}` (`embodiment` defaults to the spec's, else `planar`)
 //! - `{"obs": [ax, ay, bx, by, theta]}` or `{"pixels": "<base64 PNG>"}` → `{"action": [x, y]}`
 //! - anything malformed → `{"error": "what was wrong"}`
+//!
+//! Lines are read as raw bytes by [`read_line`], at most [`MAX_LINE_BYTES`] each, on both
+//! sides: a line that is longer, or not UTF-8, is an error for that line only.
+
+use std::io::BufRead;
 
 use base64::Engine;
 use pushbench_sim::render::Rgb8Image;
@@ -22,6 +28,67 @@ use crate::controller::{Action, ObsKind};
 #[derive(Debug, Error, Clone, PartialEq)]
 #[error("{0}")]
 pub struct ProtocolError(pub String);
+
+/// Longest line either side accepts, bytes (16 MiB, newline excluded): a runaway writer
+/// cannot exhaust the reader's memory, and a 680 × 680 frame as base64 PNG fits many times.
+pub const MAX_LINE_BYTES: usize = 16 << 20;
+
+/// Reads one line of raw bytes (without its `\n` or `\r\n`) from `reader`, keeping at most
+/// `max_bytes` of it: `Ok(None)` at end of input; `Ok(Some(Err(..)))` for a line longer than
+/// `max_bytes` (the rest of it is read and discarded, so the next call starts on the next
+/// line) or one that is not UTF-8. Only I/O failures are `Err`.
+pub fn read_line(
+    reader: &mut impl BufRead,
+    max_bytes: usize,
+) -> std::io::Result<Option<Result<String, ProtocolError>>> {
+    let mut buf = Vec::new();
+    let mut read_any = false;
+    let mut too_long = false;
+    loop {
+        let avail = match reader.fill_buf() {
+            Ok(b) => b,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+        };
+        if avail.is_empty() {
+            break;
+        }
+        read_any = true;
+        let newline = avail.iter().position(|&b| b == b'\n');
+        let take = newline.map_or(avail.len(), |i| i + 1);
+        let content = &avail[..newline.unwrap_or(take)];
+        if !too_long {
+            if buf.len() + content.len() > max_bytes + 1 {
+                // One extra byte may be the `\r` of a `\r\n`: judged once the line is whole.
+                too_long = true;
+                buf = Vec::new();
+            } else {
+                buf.extend_from_slice(content);
+            }
+        }
+        reader.consume(take);
+        if newline.is_some() {
+            break;
+        }
+    }
+    if !read_any {
+        return Ok(None);
+    }
+    if buf.last() == Some(&b'\r') {
+        buf.pop();
+    }
+    if too_long || buf.len() > max_bytes {
+        return Ok(Some(Err(err(format!(
+            "line longer than {max_bytes} bytes"
+        )))));
+    }
+    Ok(Some(String::from_utf8(buf).map_err(|e| {
+        err(format!(
+            "line is not UTF-8 (invalid byte at offset {})",
+            e.utf8_error().valid_up_to()
+        ))
+    })))
+}
 
 fn err(msg: impl Into<String>) -> ProtocolError {
     ProtocolError(msg.into())
@@ -42,6 +109,10 @@ pub struct ResetRequest {
     /// `state` or `vision` (default: what the server was started with).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub obs: Option<String>,
+    /// Who pushes: `planar` (gym_pusht's world), `franka` or `ur5e` (an arm on a table in
+    /// 3-D); default: the spec's `embodiment`, else `planar`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub embodiment: Option<String>,
     /// The task specification; without it the server builds the named task's own.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub spec: Option<TaskSpec>,
@@ -115,7 +186,11 @@ pub fn parse_request(line: &str) -> Result<Request, ProtocolError> {
             }
             Ok(Request::Reset(Box::new(reset)))
         }
-        "obs" => Ok(Request::Obs(finite_array::<5>(&value, "obs")?)),
+        "obs" => {
+            let state = finite_array::<5>(&value, "obs")?;
+            crate::controller::check_state(&state).map_err(|e| err(e.to_string()))?;
+            Ok(Request::Obs(state))
+        }
         "pixels" => {
             let b64 = value
                 .as_str()
@@ -152,6 +227,7 @@ pub fn reset_line(spec: &TaskSpec, obs: ObsKind) -> String {
         letter: spec.letter.clone(),
         visibility: Some(spec.visibility),
         obs: Some(obs.name().to_string()),
+        embodiment: spec.embodiment.clone(),
         spec: Some(spec.clone()),
     };
     json!({ "reset": req }).to_string()
@@ -243,9 +319,30 @@ mod tests {
                 letter: None,
                 visibility: None,
                 obs: None,
+                embodiment: None,
                 spec: None
             }))
         );
+    }
+
+    #[test]
+    fn an_arm_spec_names_its_embodiment_in_the_reset() {
+        let mut spec = TaskSpec::for_task(Task::Alphabet('B'), Visibility::Full).unwrap();
+        assert!(!reset_line(&spec, ObsKind::State).contains("embodiment"));
+        spec.embodiment = Some("franka".into());
+        spec.block_height = Some(25.0);
+        let line = reset_line(&spec, ObsKind::State);
+        let v: Value = serde_json::from_str(&line).unwrap();
+        assert_eq!(v["reset"]["embodiment"], "franka");
+        assert_eq!(v["reset"]["spec"]["embodiment"], "franka");
+        assert_eq!(v["reset"]["spec"]["block_height"], 25.0);
+        match parse_request(&line).unwrap() {
+            Request::Reset(r) => {
+                assert_eq!(r.embodiment.as_deref(), Some("franka"));
+                assert_eq!(r.spec, Some(spec));
+            }
+            other => panic!("{other:?}"),
+        }
     }
 
     #[test]
@@ -257,6 +354,8 @@ mod tests {
             "{}",
             r#"{"obs": [1, 2, 3]}"#,
             r#"{"obs": [1, 2, 3, 4, "x"]}"#,
+            r#"{"obs": [-1e308, 1, 2, 3, 4]}"#,
+            r#"{"obs": [1, 2, 3, 4, 1000000.5]}"#,
             r#"{"obs": [1, 2, 3, 4, 5], "reset": {}}"#,
             r#"{"pixels": "!!!"}"#,
             r#"{"pixels": "aGVsbG8="}"#,
@@ -266,6 +365,42 @@ mod tests {
         ] {
             assert!(parse_request(bad).is_err(), "{bad:?} parsed");
         }
+    }
+
+    /// Every line `read_line` yields from `input` with a cap of `max` bytes.
+    fn lines(input: &[u8], max: usize) -> Vec<Result<String, ProtocolError>> {
+        // A 3-byte buffer makes lines span several fills.
+        let mut r = std::io::BufReader::with_capacity(3, input);
+        std::iter::from_fn(|| read_line(&mut r, max).unwrap()).collect()
+    }
+
+    #[test]
+    fn lines_are_read_as_bytes_with_a_cap() {
+        let ok = |s: &str| Ok(s.to_string());
+        assert_eq!(lines(b"", 8), vec![]);
+        assert_eq!(lines(b"ab\ncd", 8), vec![ok("ab"), ok("cd")]);
+        assert_eq!(lines(b"ab\r\n\n", 8), vec![ok("ab"), ok("")]);
+        // Exactly at the cap (with or without \r), then one byte over.
+        assert_eq!(lines(b"12345678\n", 8), vec![ok("12345678")]);
+        assert_eq!(lines(b"12345678\r\nx", 8), vec![ok("12345678"), ok("x")]);
+        let got = lines(b"123456789\nnext\n0123456789abcdef", 8);
+        assert_eq!(got.len(), 3);
+        assert!(
+            got[0]
+                .as_ref()
+                .unwrap_err()
+                .0
+                .contains("longer than 8 bytes")
+        );
+        assert_eq!(got[1], ok("next"));
+        assert!(got[2].is_err(), "an over-long last line without newline");
+        let got = lines(b"a\xff\xfeb\n{}\n", 8);
+        assert!(
+            got[0].as_ref().unwrap_err().0.contains("not UTF-8"),
+            "{got:?}"
+        );
+        assert_eq!(got[1], ok("{}"));
+        assert_eq!(MAX_LINE_BYTES, 16 * 1024 * 1024);
     }
 
     #[test]

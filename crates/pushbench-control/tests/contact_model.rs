@@ -2,14 +2,14 @@
 //! digital twin (a private Chipmunk world) agree with each other and with gym_pusht's world,
 //! and identification recovers the withheld mass distribution.
 
-use pushbench_control::contact::identify::{Identifier, IdentifyConfig, Sample};
 use pushbench_control::contact::model::{ModelState, QuasiStaticModel};
-use pushbench_control::contact::pusher::{PusherModel, PusherState};
-use pushbench_control::contact::shape::BlockShape;
-use pushbench_control::contact::twin::Twin;
+use pushbench_control::model::identify::{IdentifyConfig, ReplayFit, Sample};
+use pushbench_control::model::shape::BlockShape;
 use pushbench_planar::geometry::{add, rotate, scale, sub, to_world};
 use pushbench_planar::push_model::{Inertia, push_arc};
+use pushbench_planar::pusher::{PusherModel, PusherState};
 use pushbench_sim::env::{Env, EnvConfig, Task};
+use pushbench_sim::physics::{PhysicsWorld, WorldParts};
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
 const TRUE: Inertia = Inertia {
@@ -26,7 +26,7 @@ fn model(params: Inertia) -> QuasiStaticModel {
     QuasiStaticModel {
         shape: tee_shape(),
         params,
-        pusher: PusherModel::gym(),
+        pusher: PusherModel::gym_pusht(),
     }
 }
 
@@ -44,8 +44,15 @@ fn push_top_face(x_px: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
         pose,
         ..Default::default()
     };
-    let mut twin = Twin::new(&m.shape, &m.params, m.pusher, 2.0);
-    twin.set_state(s.pusher, pose);
+    // The twin: a physics world built from the model's own parts (mass 1).
+    let parts = WorldParts::in_arena(
+        m.shape.pieces.clone(),
+        1.0,
+        m.params.inertia_ratio_px2,
+        m.params.cog,
+        m.pusher,
+    );
+    let mut twin = PhysicsWorld::build(&parts, pose, s.pusher);
     for k in 1..=6 {
         let a = add(start, scale(dir, 8.0 * k as f64));
         s = m.step(&s, a).0;
@@ -60,7 +67,7 @@ fn push_top_face(x_px: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
         env.step(add(start, scale(dir, 8.0 * k as f64))).unwrap();
     }
     let o = env.obs();
-    (s.pose, twin.pose(), [o[2], o[3], o[4]])
+    (s.pose, twin.block_pose(), [o[2], o[3], o[4]])
 }
 
 #[test]
@@ -113,7 +120,7 @@ fn identification_recovers_cog_and_inertia() {
         inertia_ratio_px2: shape.uniform_inertia_ratio_px2,
     };
     let truth = model(TRUE);
-    let mut id = Identifier::new(prior, [-60.0, 0.0, 60.0, 120.0], IdentifyConfig::default());
+    let mut id = ReplayFit::new(prior, [-60.0, 0.0, 60.0, 120.0], IdentifyConfig::default());
     // Pushes on the top face at several offsets, observed in the true model.
     for (i, x) in [-40.0, -20.0, 10.0, 35.0, 45.0, -30.0]
         .into_iter()

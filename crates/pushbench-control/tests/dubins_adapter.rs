@@ -2,14 +2,14 @@
 //! and a few closed-loop episodes.
 
 use pushbench_control::dubins::adapter::approach::ApproachPlanner;
-use pushbench_control::dubins::adapter::contacts::contact_sites;
+use pushbench_control::dubins::adapter::frame::ComFrameShape;
 use pushbench_control::dubins::adapter::goal::GoalSet;
 use pushbench_control::dubins::adapter::identify::{Probe, fit_gain};
-use pushbench_control::dubins::adapter::pusher::PusherModel;
-use pushbench_control::dubins::adapter::shape::BlockShape;
+use pushbench_control::dubins::adapter::sites::contact_sites;
 use pushbench_control::dubins::{by_name, direct, refined};
 use pushbench_control::{ControlError, Controller, Observation};
 use pushbench_planar::geometry::{integrate_body_twist, norm_hypot, sub, to_body};
+use pushbench_planar::pusher::PusherState;
 use pushbench_sim::env::{Env, EnvConfig, Task};
 use pushbench_sim::render::Rgb8Image;
 use pushbench_sim::spec::{ShapeSpec, TaskSpec, Visibility};
@@ -113,7 +113,7 @@ fn corners_of_a_square() {
     s.center_of_gravity = Some([0.0, 0.0]);
     // No moment in the spec: c comes from uniform pressure over the polygon.
     s.moment = None;
-    let shape = BlockShape::from_spec(&s).unwrap();
+    let shape = ComFrameShape::from_spec(&s).unwrap();
     let sites = contact_sites(&shape, 15.0, 4f64.to_radians());
     assert_eq!(sites.len(), 4);
     for site in &sites {
@@ -132,7 +132,7 @@ fn approach_routes_keep_clear_of_the_letter() {
     let mut checked = 0;
     for letter in ['C', 'E', 'K', 'W'] {
         let s = spec(letter, Visibility::Full);
-        let shape = BlockShape::from_spec(&s).unwrap();
+        let shape = ComFrameShape::from_spec(&s).unwrap();
         let pose = [256.0, 256.0, 0.7];
         let sites = contact_sites(&shape, 15.0, 4f64.to_radians());
         // Start on the far side of the letter from every site in turn.
@@ -167,7 +167,7 @@ fn approach_routes_keep_clear_of_the_letter() {
                         prev[0] + t * (w[0] - prev[0]),
                         prev[1] + t * (w[1] - prev[1]),
                     ];
-                    let d = shape.signed_distance(to_body(pose, q));
+                    let d = shape.geometry.signed_distance_hypot(to_body(pose, q));
                     assert!(
                         d > 15.0 + 1.0,
                         "{letter}: pusher would touch the letter (gap {:.2})",
@@ -184,27 +184,30 @@ fn approach_routes_keep_clear_of_the_letter() {
 #[test]
 fn pusher_model_matches_the_world_and_inverts() {
     let s = spec('L', Visibility::Full);
-    let m = PusherModel::from_spec(&s);
+    let m = pushbench_control::pusher::from_spec(&s, 15.0);
     let mut env = Env::new(EnvConfig::benchmark(Task::Alphabet('L'))).unwrap();
     // Pusher far from the block: free PD motion.
     env.reset_to_state([60.0, 60.0, 300.0, 300.0, 0.0], Some(0))
         .unwrap();
-    let (mut p, mut v) = ([60.0, 60.0], [0.0, 0.0]);
+    let mut st = PusherState {
+        p: [60.0, 60.0],
+        v: [0.0, 0.0],
+    };
     for target in [[90.0, 70.0], [120.0, 40.0], [100.0, 100.0]] {
-        let (pp, vv) = m.predict(p, v, target);
+        let next = m.predict(st, target);
         let o = env.step(target).unwrap().obs;
-        assert!(norm_hypot(sub(pp, [o[0], o[1]])) < 1e-9);
-        (p, v) = (pp, vv);
+        assert!(norm_hypot(sub(next.p, [o[0], o[1]])) < 1e-9);
+        st = next;
     }
     // The inverse with no velocity weight lands exactly on the requested position.
-    let a = m.target(p, v, [110.0, 95.0], [0.0, 0.0], 0.0);
-    assert!(norm_hypot(sub(m.predict(p, v, a).0, [110.0, 95.0])) < 1e-9);
+    let a = m.action_for(st, [110.0, 95.0], [0.0, 0.0], 0.0);
+    assert!(norm_hypot(sub(m.predict(st, a).p, [110.0, 95.0])) < 1e-9);
 }
 
 #[test]
 fn identification_recovers_a_cone_gain() {
     let s = spec('L', Visibility::Full);
-    let shape = BlockShape::from_spec(&s).unwrap();
+    let shape = ComFrameShape::from_spec(&s).unwrap();
     let site = contact_sites(&shape, 15.0, 4f64.to_radians())[1];
     let flat = site.flat(shape.limit_surface, 0.0, 1.0).unwrap();
     // Synthetic probes whose motion corresponds to a force at g times the commanded angle.
@@ -233,7 +236,7 @@ fn identification_recovers_a_cone_gain() {
 fn symmetric_letters_get_a_second_goal() {
     let goal = [256.0, 256.0, std::f64::consts::FRAC_PI_4];
     for (letter, n) in [('I', 2), ('N', 2), ('O', 2), ('L', 1), ('R', 1)] {
-        let shape = BlockShape::from_spec(&spec(letter, Visibility::Full)).unwrap();
+        let shape = ComFrameShape::from_spec(&spec(letter, Visibility::Full)).unwrap();
         let g = GoalSet::new(&shape, goal);
         assert_eq!(g.poses.len(), n, "{letter}");
         for p in &g.poses {

@@ -1,17 +1,18 @@
 //! Tests of the `mpc` controller: solved episodes, determinism, visibility levels, bad input,
 //! and the model against the twin.
 
+use pushbench_control::model::shape::BlockShape;
 use pushbench_control::mpc::body::Block;
 use pushbench_control::mpc::candidates;
-use pushbench_control::mpc::contacts::ContactSet;
 use pushbench_control::mpc::executor::{ExecParams, PushCtx, PushState};
-use pushbench_control::mpc::pusher::PusherModel;
-use pushbench_control::mpc::twin::TwinSpec;
+use pushbench_control::mpc::touches::ContactSet;
 use pushbench_control::mpc::{MpcController, rollout};
 use pushbench_control::{ControlError, Controller, Observation};
 use pushbench_planar::geometry::to_world;
 use pushbench_planar::push_model::{Inertia, advance};
+use pushbench_planar::pusher::PusherModel;
 use pushbench_sim::env::{Env, EnvConfig, Task};
+use pushbench_sim::physics::WorldParts;
 use pushbench_sim::render::Rgb8Image;
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
@@ -20,6 +21,12 @@ struct Run {
     steps: u32,
     actions: Vec<[f64; 2]>,
     ctrl: MpcController,
+}
+
+/// The shared shape of a task's block, from its spec.
+fn shape_of(task: Task) -> BlockShape {
+    let spec = TaskSpec::for_task(task, Visibility::Shape).unwrap();
+    BlockShape::from_spec(spec.shape.as_ref().unwrap()).unwrap()
 }
 
 fn episode(task: Task, seed: u64, vis: Visibility, random_goal: bool) -> Run {
@@ -96,7 +103,8 @@ fn shape_visibility_works_and_identifies_the_tee() {
     let used = r.ctrl.inertia_in_use().unwrap();
     assert_eq!(used, est);
     let m = r.ctrl.pusher_model().unwrap();
-    assert!((m.kp - 100.0).abs() < 1e-6 && (m.kv - 20.0).abs() < 1e-6);
+    let [kp, kv] = m.gains();
+    assert!((kp - 100.0).abs() < 1e-6 && (kv - 20.0).abs() < 1e-6);
 }
 
 #[test]
@@ -122,6 +130,10 @@ fn bad_observations_are_errors() {
     assert!(matches!(ctrl.act(&nan), Err(ControlError::Invalid(_))));
     let inf = Observation::State([100.0, 100.0, f64::INFINITY, 256.0, 0.0]);
     assert!(matches!(ctrl.act(&inf), Err(ControlError::Invalid(_))));
+    // Finite but huge (found by the protocol fuzz): the twin would hand Chipmunk an
+    // infinite velocity, which aborts the process.
+    let huge = Observation::State([-1e308, -1e308, 1.8e19, 1e308, 5826.6]);
+    assert!(matches!(ctrl.act(&huge), Err(ControlError::Invalid(_))));
     let pixels = Observation::Pixels(Rgb8Image {
         width: 2,
         height: 2,
@@ -175,9 +187,9 @@ fn odd_but_finite_states_give_legal_actions() {
 #[test]
 fn arc_model_matches_the_twin() {
     for ch in ['E', 'S', 'O'] {
-        let g = Task::Alphabet(ch).block().unwrap();
-        let block = Block::new(&g.exterior, &g.holes, &g.pieces);
-        let contacts = ContactSet::new(&block.polygon, 15.0);
+        let g = pushbench_sim::block::for_task(Task::Alphabet(ch)).unwrap();
+        let block = Block::new(shape_of(Task::Alphabet(ch)));
+        let contacts = ContactSet::new(block.polygon(), 15.0);
         let inertia = Inertia {
             cog: g.center_of_gravity,
             inertia_ratio_px2: g.moment / g.mass,
@@ -185,13 +197,13 @@ fn arc_model_matches_the_twin() {
         let cands = candidates::select(&contacts, &inertia, 15.0);
         let model = PusherModel::gym_pusht();
         let prm = ExecParams::default();
-        let twin = TwinSpec {
-            pieces: g.pieces.clone(),
-            mass: g.mass,
-            moment: g.moment,
-            cog: g.center_of_gravity,
-            pusher_radius_px: 15.0,
-        };
+        let twin = WorldParts::in_arena(
+            g.pieces.clone(),
+            g.mass,
+            g.moment,
+            g.center_of_gravity,
+            model,
+        );
         let d2 = |a: [f64; 3], b: [f64; 3]| block.pose_distance2(a, b);
         let ctx = PushCtx {
             contacts: &contacts,
@@ -208,7 +220,6 @@ fn arc_model_matches_the_twin() {
             let start = to_world(pose, contacts.all[c.contact].center);
             let out = rollout::run(
                 &twin,
-                &model,
                 &ctx,
                 [0.0, 0.0, 512.0, 512.0],
                 pose,

@@ -126,6 +126,12 @@ pub fn wrap_angle(a_rad: f64) -> f64 {
     a
 }
 
+/// `p` clamped into the box `[x_min, y_min, x_max, y_max]`, px.
+#[inline]
+pub fn clamp_to_box(p: Point, b: [f64; 4]) -> Point {
+    [p[0].clamp(b[0], b[2]), p[1].clamp(b[1], b[3])]
+}
+
 /// Orders points by x, then y (a total order: `total_cmp` on each coordinate).
 pub fn cmp_xy(a: &Point, b: &Point) -> std::cmp::Ordering {
     a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1]))

@@ -5,13 +5,17 @@
 //! registration and the vector environment's gymnasium API live in the Python package
 //! (`python/pushbench`); everything that costs time runs here.
 //!
+//! Depends on `pushbench-sim` and `pushbench-control` (and PyO3/numpy).
+//!
 //! - [`sim::Sim`]: one environment.
+//! - [`arms::ArmSim`]: one arms environment (Panda or UR5e, MuJoCo).
 //! - [`vector::VecSim`]: N environments stepped on Rust threads, GIL released.
 //! - [`control::NativeController`]: a controller behind `pushbench_control::Controller`.
 //! - [`render`]: the single function through which frames are drawn.
 
 use pyo3::prelude::*;
 
+pub mod arms;
 pub mod control;
 pub mod convert;
 pub mod errors;
@@ -26,6 +30,7 @@ fn _pushbench(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("RENDER_AVAILABLE", render::AVAILABLE)?;
     m.add("ACTION_LIMIT_PX", pushbench_sim::env::ACTION_LIMIT_PX)?;
     m.add_class::<sim::Sim>()?;
+    m.add_class::<arms::ArmSim>()?;
     m.add_class::<vector::VecSim>()?;
     m.add_class::<control::NativeController>()?;
     m.add_function(wrap_pyfunction!(control::controller_names, m)?)?;
@@ -55,6 +60,7 @@ fn task_spec(
         vis,
     )
     .map_err(errors::sim_err)?;
+    spec.validate().map_err(errors::sim_err)?;
     serde_json::to_string(&spec)
         .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))
 }

@@ -5,86 +5,29 @@
 //! pushes from the ground truth and flags a block that escaped the arena.
 
 use crate::SimError;
-use crate::block::{BlockGeometry, tee};
+use crate::block::{self, BlockGeometry};
 use crate::chipmunk::DebugDrawCall;
-use crate::chipmunk::pose_local_to_world;
 use crate::geometry::{Point, transform_point};
-use crate::letters;
-use crate::pushes::{PushCounter, surface_gap};
+use crate::pushes::{PushCounter, bounding_radius, surface_gap, trigger_gap};
 use crate::render::{DrawOp, Layers, Renderer, Rgb8Image, light_color};
 use crate::rng::NumpyRng;
-use crate::world::{PUSHER_RADIUS_PX, WALLS, World};
+use crate::world::World;
+use pushbench_planar::constants::{PUSHER_RADIUS_PX, WALLS};
 use pushbench_planar::coverage::{overlap_area, pieces_area};
 
-/// gym_pusht's goal pose `(256, 256, π/4)`: px, px, rad.
-pub const DEFAULT_GOAL: [f64; 3] = [256.0, 256.0, std::f64::consts::FRAC_PI_4];
+pub use crate::task::{DEFAULT_GOAL, Task};
 pub use pushbench_planar::constants::{ARENA, WALL_INNER};
 /// Largest accepted |action coordinate|, px: far beyond the arena, small enough that
-/// Chipmunk never sees a non-finite velocity (its debug build aborts on one).
+/// Chipmunk never sees a non-finite velocity (its `-DNDEBUG` build does not check, and one
+/// would turn the whole state to NaN).
 pub const ACTION_LIMIT_PX: f64 = 1.0e6;
+/// How far a point of the block's footprint may lie beyond a wall's inner face before the
+/// block counts as escaped, px: a block pressed against a wall sinks into it a little
+/// (Chipmunk's contacts are soft against a kinematic pusher), one pushed through it much more.
+pub const ESCAPE_TOLERANCE_PX: f64 = 2.0;
 /// Margin kept between a randomized goal's outline and the walls' inner faces, px: room for
 /// the pusher (diameter 30 px) to get behind the block.
 pub const RANDOM_GOAL_MARGIN_PX: f64 = 40.0;
-
-/// Which benchmark task: the block and its success rule.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Task {
-    /// gym_pusht's Push-T: the T block, success at coverage > 0.95, 300 steps.
-    PushT,
-    /// Push-Alphabet with one capital letter of DejaVu Sans: success at coverage ≥ 0.90, 720 steps.
-    Alphabet(char),
-}
-
-impl Task {
-    /// The block geometry of this task (errors on a letter outside A–Z).
-    pub fn block(&self) -> Result<&'static BlockGeometry, SimError> {
-        match *self {
-            Task::PushT => Ok(tee()),
-            Task::Alphabet(ch) => letters::letter(ch),
-        }
-    }
-
-    /// Coverage threshold of success (0.95 for Push-T, 0.90 for the alphabet).
-    pub fn success_coverage(&self) -> f64 {
-        match self {
-            Task::PushT => 0.95,
-            Task::Alphabet(_) => 0.90,
-        }
-    }
-
-    /// Whether `coverage` is a success: strictly above 0.95 for Push-T (gym_pusht's `>`),
-    /// at least 0.90 for the alphabet (the paper's "reaches 0.9").
-    pub fn is_success(&self, coverage: f64) -> bool {
-        match self {
-            Task::PushT => coverage > 0.95,
-            Task::Alphabet(_) => coverage >= 0.90,
-        }
-    }
-
-    /// The benchmark's step limit: 300 (gym_pusht's `max_episode_steps`) or 720.
-    pub fn default_max_steps(&self) -> u32 {
-        match self {
-            Task::PushT => 300,
-            Task::Alphabet(_) => 720,
-        }
-    }
-
-    /// Short name: `push-t` or `alphabet`.
-    pub fn kind_name(&self) -> &'static str {
-        match self {
-            Task::PushT => "push-t",
-            Task::Alphabet(_) => "alphabet",
-        }
-    }
-
-    /// The letter of an alphabet task.
-    pub fn letter(&self) -> Option<char> {
-        match *self {
-            Task::PushT => None,
-            Task::Alphabet(ch) => Some(ch),
-        }
-    }
-}
 
 /// How an environment is set up.
 #[derive(Debug, Clone, PartialEq)]
@@ -127,8 +70,11 @@ pub struct Info {
     pub is_success: bool,
     /// Pushes so far, counted by the simulator's Schmitt trigger.
     pub pushes: u32,
-    /// True once the block's centre of gravity has left the walls (a kinematic pusher can
-    /// squeeze it through a wall in gym_pusht too).
+    /// True once any point of the block's footprint has been more than
+    /// [`ESCAPE_TOLERANCE_PX`] beyond a wall's inner face ([`footprint_escaped`]; after a
+    /// seeded reset that drew the block overlapping a wall, deeper than it has been since,
+    /// see [`Env::reset`]); stays true for the episode. gym_pusht's kinematic pusher can squeeze the block through a wall,
+    /// and pushbench reproduces that physics: the flag says when it happened.
     pub escaped: bool,
 }
 
@@ -163,14 +109,20 @@ pub struct Env {
     /// The block pose (bits) `coverage` was computed at.
     coverage_pose: Option<[u64; 3]>,
     escaped: bool,
+    /// How deep beyond a wall's inner face the footprint may be without counting as
+    /// escaped, px: [`ESCAPE_TOLERANCE_PX`], or more while a seeded reset's own overlap
+    /// with a wall resolves (see [`Env::reset`]).
+    wall_allowance_px: f64,
     n_contacts: u64,
+    /// The block's [`bounding_radius`] about its body origin, px.
+    block_radius_px: f64,
     renderer: Renderer,
 }
 
 impl Env {
     /// Builds an environment (reset it before use; it starts in gym_pusht's `_setup` state).
     pub fn new(config: EnvConfig) -> Result<Env, SimError> {
-        let block = config.task.block()?;
+        let block = block::for_task(config.task)?;
         let world = World::new(block);
         let mut env = Env {
             config,
@@ -186,7 +138,9 @@ impl Env {
             coverage: 0.0,
             coverage_pose: None,
             escaped: false,
+            wall_allowance_px: ESCAPE_TOLERANCE_PX,
             n_contacts: 0,
+            block_radius_px: bounding_radius(&block.exterior),
             renderer: Renderer::new(),
         };
         env.set_goal(DEFAULT_GOAL);
@@ -213,6 +167,13 @@ impl Env {
     /// generator, seeding it from OS entropy the first time), rebuilds the world and draws the
     /// initial state: agent integers in [50, 450), block integers in [100, 400), angle uniform
     /// in [−π, π). Returns the observation and info.
+    ///
+    /// gym_pusht's draw can place the T partly inside a wall (origin ≥ 100 px from it, the
+    /// stem 120 px long: e.g. seed 63); Chipmunk then pushes it out over the first steps.
+    /// That overlap is the benchmark's, not an escape: until the block is out of it, the
+    /// escape test allows the shallowest depth seen since the reset (never less than
+    /// [`ESCAPE_TOLERANCE_PX`]), so only pushing it deeper counts. `reset_to_state` has no
+    /// such allowance: a state given through a wall is escaped at once.
     pub fn reset(&mut self, seed: Option<u64>) -> ([f64; 5], Info) {
         self.reseed(seed);
         let rng = self.rng.as_mut().expect("seeded above");
@@ -222,7 +183,7 @@ impl Env {
         } else {
             DEFAULT_GOAL
         };
-        self.start_episode(state, goal);
+        self.start_episode(state, goal, true);
         (self.obs(), self.info())
     }
 
@@ -249,7 +210,7 @@ impl Env {
         } else {
             DEFAULT_GOAL
         };
-        self.start_episode(state, goal);
+        self.start_episode(state, goal, false);
         Ok((self.obs(), self.info()))
     }
 
@@ -261,7 +222,8 @@ impl Env {
         }
     }
 
-    fn start_episode(&mut self, state: [f64; 5], goal: [f64; 3]) {
+    /// `allow_reset_overlap`: a seeded draw's overlap with a wall is not an escape.
+    fn start_episode(&mut self, state: [f64; 5], goal: [f64; 3], allow_reset_overlap: bool) {
         self.world = World::new(self.block);
         self.world.set_state(state);
         self.set_goal(goal);
@@ -269,24 +231,24 @@ impl Env {
         self.pushes = PushCounter::default();
         self.last_action = None;
         self.escaped = false;
+        self.wall_allowance_px = ESCAPE_TOLERANCE_PX;
+        if allow_reset_overlap {
+            let depth = wall_penetration_px(&self.world.block_world_pieces());
+            self.wall_allowance_px = depth.max(ESCAPE_TOLERANCE_PX);
+        }
         self.n_contacts = self.world.contact_points().div_ceil(1000);
         self.coverage_pose = None;
         self.refresh_coverage();
-        self.update_escape();
     }
 
     fn set_goal(&mut self, goal: [f64; 3]) {
         self.goal = goal;
-        self.goal_pieces = self
-            .world
-            .piece_vertices()
-            .iter()
-            .map(|p| pose_local_to_world([goal[0], goal[1]], goal[2], p))
-            .collect();
+        self.goal_pieces = self.world.goal_pieces(goal);
         self.goal_area = pieces_area(&self.goal_pieces);
     }
 
-    /// Recomputes the coverage unless the block has not moved since it was computed.
+    /// Recomputes the coverage and the escape flag unless the block has not moved since they
+    /// were computed (both are functions of the block pose alone).
     ///
     /// Exact: the block's world pieces come from its Chipmunk transform, which is a function
     /// of its angle and origin alone (`cpBodyGetPosition` is the transform's translation),
@@ -294,23 +256,17 @@ impl Env {
     fn refresh_coverage(&mut self) {
         let pose = self.world.block_pose().map(f64::to_bits);
         if self.coverage_pose != Some(pose) {
-            self.coverage = self.compute_coverage();
+            let pieces = self.world.block_world_pieces();
+            self.coverage = overlap_area(&self.goal_pieces, &pieces) / self.goal_area;
+            let depth = wall_penetration_px(&pieces);
+            self.escaped |= depth > self.wall_allowance_px;
+            self.wall_allowance_px = depth.clamp(ESCAPE_TOLERANCE_PX, self.wall_allowance_px);
             self.coverage_pose = Some(pose);
         }
     }
 
     fn compute_coverage(&self) -> f64 {
         overlap_area(&self.goal_pieces, &self.world.block_world_pieces()) / self.goal_area
-    }
-
-    fn update_escape(&mut self) {
-        let c = self
-            .world
-            .block_local_to_world(self.block.center_of_gravity);
-        let outside = c
-            .iter()
-            .any(|v| !(WALL_INNER[0] - 2.0..=WALL_INNER[1] + 2.0).contains(v));
-        self.escaped |= outside;
     }
 
     /// One control step toward the target `action` (px), as gym_pusht's `step`.
@@ -323,8 +279,15 @@ impl Env {
         self.last_action = Some(action);
         self.n_contacts = self.world.contact_points().div_ceil(1000);
         self.refresh_coverage();
-        self.pushes.update(self.surface_gap());
-        self.update_escape();
+        let [bx, by, _] = self.world.block_pose();
+        let a = self.world.agent_position();
+        let gap = trigger_gap(
+            ((a[0] - bx).powi(2) + (a[1] - by).powi(2)).sqrt(),
+            self.block_radius_px,
+            PUSHER_RADIUS_PX,
+            || self.surface_gap(),
+        );
+        self.pushes.update(gap);
         let task = self.config.task;
         let terminated = task.is_success(self.coverage);
         let truncated = self.config.max_steps.is_some_and(|m| self.steps >= m);
@@ -440,6 +403,36 @@ impl Env {
     pub fn world(&self) -> &World {
         &self.world
     }
+}
+
+/// Whether a footprint (its convex pieces in world coordinates, px) has a point more than
+/// [`ESCAPE_TOLERANCE_PX`] beyond a wall's inner face ([`WALL_INNER`]: 7 px and 504 px on
+/// both axes), i.e. outside [5, 506]² px. Checking the vertices is exact: a polygon's extreme
+/// along an axis is at a vertex. A non-finite vertex counts as escaped.
+pub fn footprint_escaped(pieces: &[Vec<Point>]) -> bool {
+    let range = WALL_INNER[0] - ESCAPE_TOLERANCE_PX..=WALL_INNER[1] + ESCAPE_TOLERANCE_PX;
+    pieces
+        .iter()
+        .flatten()
+        .flatten()
+        .any(|v| !range.contains(v))
+}
+
+/// How far the footprint's deepest point lies beyond a wall's inner face, px (0 when the
+/// whole footprint is inside; infinite for a non-finite vertex).
+pub fn wall_penetration_px(pieces: &[Vec<Point>]) -> f64 {
+    pieces
+        .iter()
+        .flatten()
+        .flatten()
+        .map(|&c| {
+            if c.is_finite() {
+                (WALL_INNER[0] - c).max(c - WALL_INNER[1]).max(0.0)
+            } else {
+                f64::INFINITY
+            }
+        })
+        .fold(0.0, f64::max)
 }
 
 /// Rejects actions Chipmunk cannot take: non-finite or beyond [`ACTION_LIMIT_PX`].

@@ -6,10 +6,13 @@
 //! visibility graph of the start, the goal and the inflated hull's corners; corners outside
 //! the pusher's reachable box (walls) are dropped, so a route along a wall-side is refused.
 
-use super::pusher::{PusherModel, PusherState};
-use super::shape::BlockShape;
-use pushbench_planar::geometry::{Point, add, cross, dist, dot, norm, scale, sub, to_world, unit};
+use crate::model::roadmap::{ShortestPaths, in_box, shortest_paths};
+use crate::model::shape::BlockShape;
+use pushbench_planar::geometry::{
+    Point, add, clamp_to_box, cross, dist, dot, norm, scale, sub, to_world, unit,
+};
 use pushbench_planar::polygon::{closest_on_segment, point_in_ring, segment_segment_distance};
+use pushbench_planar::pusher::{PusherModel, PusherState};
 
 /// Length of the end of a leg, at the block, that needs only the near clearance, px.
 pub const NEAR_LEG_PX: f64 = 25.0;
@@ -31,7 +34,11 @@ pub struct Obstacle {
 impl Obstacle {
     /// The block at `pose` with clearance `clearance_px` (disc radius plus margin).
     pub fn around(shape: &BlockShape, pose: [f64; 3], clearance_px: f64, near_px: f64) -> Obstacle {
-        let outline: Vec<Point> = shape.exterior.iter().map(|&v| to_world(pose, v)).collect();
+        let outline: Vec<Point> = shape
+            .exterior()
+            .iter()
+            .map(|&v| to_world(pose, v))
+            .collect();
         let n = outline.len();
         let mut nodes = Vec::with_capacity(3 * n);
         let off = clearance_px + 1.0;
@@ -139,51 +146,24 @@ pub fn plan(
     if !obstacle.blocks_leg(start, goal, true, true) {
         return Some(vec![start, goal]);
     }
-    let inside =
-        |p: Point| p[0] >= bounds[0] && p[0] <= bounds[2] && p[1] >= bounds[1] && p[1] <= bounds[3];
     let mut nodes = vec![start, goal];
-    nodes.extend(obstacle.nodes.iter().copied().filter(|&p| inside(p)));
-    let n = nodes.len();
-    // Dijkstra over the (small) visibility graph.
-    let mut dist = vec![f64::INFINITY; n];
-    let mut prev = vec![usize::MAX; n];
-    let mut done = vec![false; n];
-    dist[0] = 0.0;
-    for _ in 0..n {
-        let mut u = usize::MAX;
-        let mut best = f64::INFINITY;
-        for i in 0..n {
-            if !done[i] && dist[i] < best {
-                best = dist[i];
-                u = i;
-            }
-        }
-        if u == usize::MAX || u == 1 {
-            break;
-        }
-        done[u] = true;
-        for v in 0..n {
-            if done[v] || v == u {
-                continue;
-            }
-            let d = dist[u] + norm(sub(nodes[v], nodes[u]));
-            if d < dist[v] && !obstacle.blocks_leg(nodes[u], nodes[v], u == 0, v == 1) {
-                dist[v] = d;
-                prev[v] = u;
-            }
-        }
-    }
-    if !dist[1].is_finite() {
-        return None;
-    }
-    let mut path = vec![nodes[1]];
-    let mut u = 1;
-    while prev[u] != usize::MAX {
-        u = prev[u];
-        path.push(nodes[u]);
-    }
-    path.reverse();
-    Some(path)
+    nodes.extend(
+        obstacle
+            .nodes
+            .iter()
+            .copied()
+            .filter(|&p| in_box(p, bounds)),
+    );
+    // Dijkstra over the (small) visibility graph, from the start until the goal settles.
+    let mut paths = ShortestPaths::from_sources(nodes.len(), [(0, 0.0)]);
+    shortest_paths(
+        &mut paths,
+        None,
+        Some(1),
+        |u, v| norm(sub(nodes[v], nodes[u])),
+        |u, v| !obstacle.blocks_leg(nodes[u], nodes[v], u == 0, v == 1),
+    );
+    Some(paths.chain(1)?.into_iter().map(|k| nodes[k]).collect())
 }
 
 /// Length of a polyline, px.
@@ -264,7 +244,7 @@ pub fn follow(
     }
     let (p1, dir1) = point_along(path, s1);
     let v1 = slow * speed_at(total - s1);
-    model.action_for(s, p1, scale(dir1, v1), 0.002, bounds)
+    clamp_to_box(model.action_for(s, p1, scale(dir1, v1), 0.002), bounds)
 }
 
 #[cfg(test)]

@@ -8,9 +8,12 @@
 //! position as a source and drops nodes that the arena walls make unreachable for the current
 //! pose. The last leg runs from the node next to the contact straight down the contact normal.
 
-use super::contacts::ContactSet;
+use super::touches::ContactSet;
+use crate::model::roadmap::{ShortestPaths, shortest_paths};
+use pushbench_planar::constants::WALL_INNER;
 use pushbench_planar::geometry::{Point, add, dist, scale, to_world};
 use pushbench_planar::polygon::Polygon;
+use pushbench_planar::pusher::{PusherModel, PusherState};
 
 /// Clearance kept between the disc and the letter while approaching, px.
 pub const CLEARANCE_PX: f64 = 5.0;
@@ -61,7 +64,7 @@ pub fn safe_speed(
     radius_px: f64,
     p: Point,
     v: Point,
-    model: &super::pusher::PusherModel,
+    model: &PusherModel,
     prm: &super::executor::ExecParams,
     speeds: &[f64],
 ) -> Option<f64> {
@@ -73,7 +76,7 @@ pub fn safe_speed(
         .unwrap_or(0.0);
     'speeds: for &speed in speeds {
         let mut f = PathFollower::new(points.to_vec(), speed);
-        let (mut pp, mut vv) = (p, v);
+        let mut s = PusherState { p, v };
         let guard = f.length_px() - last_leg - 0.5;
         let start_clear = polygon.signed_distance(pushbench_planar::geometry::to_body(pose, p));
         for _ in 0..400 {
@@ -81,18 +84,16 @@ pub fn safe_speed(
                 return Some(speed);
             }
             let checking = f.s_px < guard;
-            let a = f.action(pp, vv, model, prm);
+            let a = f.action(s.p, s.v, model, prm);
             if checking {
-                for q in model.substep_positions(pp, vv, a) {
-                    let d = polygon.signed_distance(pushbench_planar::geometry::to_body(pose, q));
+                for q in model.substep_states(s, a) {
+                    let d = polygon.signed_distance(pushbench_planar::geometry::to_body(pose, q.p));
                     if d < (radius_px + 0.3).min(start_clear - 1.0) {
                         continue 'speeds;
                     }
                 }
             }
-            let (np, nv) = model.step(pp, vv, a);
-            pp = np;
-            vv = nv;
+            s = model.step(s, a);
         }
         return Some(speed);
     }
@@ -101,8 +102,8 @@ pub fn safe_speed(
 
 /// Is `p` (world frame) a legal pusher position, with `margin_px` to spare from the walls?
 pub fn in_arena(p: Point, radius_px: f64, margin_px: f64) -> bool {
-    let lo = super::ARENA_INNER_PX[0] + radius_px + margin_px;
-    let hi = super::ARENA_INNER_PX[1] - radius_px - margin_px;
+    let lo = WALL_INNER[0] + radius_px + margin_px;
+    let hi = WALL_INNER[1] - radius_px - margin_px;
     (lo..=hi).contains(&p[0]) && (lo..=hi).contains(&p[1])
 }
 
@@ -210,73 +211,34 @@ impl ApproachGraph {
             .collect();
         let region = polygon.region(start);
         let need = start_clear_px.min(self.radius_px + CLEARANCE_PX) - SLACK_PX;
-        let mut d = vec![f64::INFINITY; n];
-        let mut prev = vec![usize::MAX; n];
-        for k in 0..n {
-            if ok[k]
+        // The start reaches every in-arena node of its region it can see; then Dijkstra on
+        // the dense visibility graph restricted to in-arena nodes.
+        let first = (0..n).filter(|&k| {
+            ok[k]
                 && Some(self.node_region[k]) == region
                 && polygon.segment_distance(start, self.nodes[k]) >= need
-            {
-                d[k] = dist(start, self.nodes[k]);
-                prev[k] = n; // from the start
-            }
-        }
-        // Dijkstra on the dense visibility graph restricted to in-arena nodes.
-        let mut done = vec![false; n];
-        for _ in 0..n {
-            let mut u = usize::MAX;
-            let mut best = f64::INFINITY;
-            for k in 0..n {
-                if !done[k] && d[k] < best {
-                    best = d[k];
-                    u = k;
-                }
-            }
-            if u == usize::MAX {
-                break;
-            }
-            done[u] = true;
-            for k in 0..n {
-                if done[k] || !ok[k] || !self.visible[u * n + k] {
-                    continue;
-                }
-                let v = best + dist(self.nodes[u], self.nodes[k]);
-                if v < d[k] {
-                    d[k] = v;
-                    prev[k] = u;
-                }
-            }
-        }
-        Sources {
-            start,
-            dist_px: d,
-            prev,
-        }
+        });
+        let mut paths =
+            ShortestPaths::from_sources(n, first.map(|k| (k, dist(start, self.nodes[k]))));
+        shortest_paths(
+            &mut paths,
+            None,
+            None,
+            |u, k| dist(self.nodes[u], self.nodes[k]),
+            |u, k| ok[k] && self.visible[u * n + k],
+        );
+        Sources { start, paths }
     }
 
     /// Path length from the query's start to contact `c`, px (∞ if unreachable).
     pub fn length_to(&self, src: &Sources, c: usize) -> f64 {
         let k = self.contact_node[c];
-        src.dist_px[k] + dist(self.nodes[k], self.pre_contact[c]) + CLEARANCE_PX
+        src.paths.dist_px[k] + dist(self.nodes[k], self.pre_contact[c]) + CLEARANCE_PX
     }
 
     /// World-frame path to contact `c` (ending at the touching disc centre `touch`).
     pub fn path_to(&self, src: &Sources, c: usize, pose: [f64; 3], touch: Point) -> Option<Path> {
-        let n = self.nodes.len();
-        let k = self.contact_node[c];
-        if !src.dist_px[k].is_finite() {
-            return None;
-        }
-        let mut chain = vec![k];
-        let mut u = k;
-        while src.prev[u] != n {
-            u = src.prev[u];
-            if u == usize::MAX || chain.len() > n {
-                return None;
-            }
-            chain.push(u);
-        }
-        chain.reverse();
+        let chain = src.paths.chain(self.contact_node[c])?;
         let mut pts = vec![to_world(pose, src.start)];
         pts.extend(chain.iter().map(|&i| to_world(pose, self.nodes[i])));
         pts.push(to_world(pose, self.pre_contact[c]));
@@ -295,8 +257,7 @@ impl ApproachGraph {
 pub struct Sources {
     /// The query's start, body frame, px.
     pub start: Point,
-    /// Distance to each node, px.
-    pub dist_px: Vec<f64>,
-    /// Predecessor of each node (`nodes.len()` = the start, `usize::MAX` = unreached).
-    prev: Vec<usize>,
+    /// Distances (px) and predecessors of the nodes; a node the start reaches directly has no
+    /// predecessor.
+    pub paths: ShortestPaths,
 }

@@ -1,23 +1,24 @@
 //! The MPC controller: episode setup from the spec, the plan–approach–push cycle, replanning
 //! after every push from the observed state.
 
+use pushbench_planar::pusher::PusherModel;
+use pushbench_sim::physics::WorldParts;
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
 use super::approach::ApproachGraph;
 use super::body::Block;
 use super::candidates::{self, Candidate};
-use super::contacts::ContactSet;
 use super::executor::{ExecParams, PathFollower, PushCtx, PushState, push_action};
-use super::identify::{InertiaId, PusherId};
 use super::planner::{Plan, PlanParams, Scene};
-use super::pusher::{PusherModel, PusherTracker};
+use super::pusher::PusherTracker;
 use super::recovery::ProgressMonitor;
-use super::rollout::{GoalCheck, clamp_action};
+use super::rollout::GoalCheck;
 use super::sampler::SamplerCtx;
-use super::twin::TwinSpec;
+use super::touches::ContactSet;
 use crate::controller::{Action, ControlError, Controller, Observation};
-use pushbench_planar::geometry::{Point, dist, rotate, sub, to_body};
-use pushbench_planar::polygon::convex_hull;
+use crate::model::identify::{InertiaId, PusherId};
+use crate::model::shape::BlockShape;
+use pushbench_planar::geometry::{Point, clamp_to_box, dist, rotate, sub, to_body};
 use pushbench_planar::push_model::Inertia;
 use pushbench_planar::symmetry::equivalent_pose;
 
@@ -80,7 +81,7 @@ impl MpcController {
 
     /// The pusher model the controller uses now (None before reset).
     pub fn pusher_model(&self) -> Option<PusherModel> {
-        self.ep.as_ref().map(|e| e.model)
+        self.ep.as_ref().map(|e| e.twin.pusher)
     }
 
     /// What the controller is doing now (`plan`, `approach`, `push`), for traces.
@@ -124,10 +125,9 @@ struct Episode {
     contacts: ContactSet,
     graph: ApproachGraph,
     cands: Vec<Candidate>,
-    hull: Vec<Point>,
     inertia: Inertia,
-    model: PusherModel,
-    twin: TwinSpec,
+    /// The twin's make-up; its pusher drive is the controller's model of the real one.
+    twin: WorldParts,
     goal: [f64; 3],
     goal_pieces: Vec<Vec<Point>>,
     threshold: f64,
@@ -150,6 +150,8 @@ struct Episode {
 
 impl Controller for MpcController {
     fn reset(&mut self, spec: &TaskSpec) -> Result<(), ControlError> {
+        self.ep = None;
+        crate::controller::check_spec(spec)?;
         self.ep = Some(Episode::new(spec)?);
         Ok(())
     }
@@ -161,11 +163,7 @@ impl Controller for MpcController {
             Observation::State(s) => *s,
             Observation::Pixels(_) => return Err(ControlError::WrongObservation("vision")),
         };
-        if state.iter().any(|v| !v.is_finite()) {
-            return Err(ControlError::Invalid(format!(
-                "observation has a non-finite value: {state:?}"
-            )));
-        }
+        crate::controller::check_state(&state)?;
         ep.act(state, &cfg)
     }
 }
@@ -228,7 +226,7 @@ impl Episode {
                 "malformed shape in the task spec".into(),
             ));
         }
-        let block = Block::new(&shape.exterior, &shape.holes, &shape.pieces);
+        let block = Block::new(BlockShape::from_spec(shape)?);
         let uniform = Inertia {
             cog: block.centroid,
             inertia_ratio_px2: block.rho2_area_px2,
@@ -250,33 +248,26 @@ impl Episode {
             cog,
             inertia_ratio_px2: moment / mass,
         };
-        let (kp, kv) = spec.pd_gains.map(|g| (g[0], g[1])).unwrap_or((100.0, 20.0));
-        let dt = spec.dt.unwrap_or(0.01);
-        let substeps = spec.substeps.unwrap_or(10);
-        let model = PusherModel::new(kp, kv, dt, substeps);
-        let contacts = ContactSet::new(&block.polygon, radius_px);
-        let graph = ApproachGraph::new(&block.polygon, &contacts, radius_px);
+        let contacts = ContactSet::new(block.polygon(), radius_px);
+        let graph = ApproachGraph::new(block.polygon(), &contacts, radius_px);
         let cands = candidates::select(&contacts, &inertia, radius_px);
-        let hull = convex_hull(&block.polygon.rings[0]);
         let goal_pieces = block.world_pieces(spec.goal);
         let threshold = spec.success_coverage;
         let strict = spec.task == "push-t";
         let tolerance_px = calibrate_tolerance(&block, spec.goal, &goal_pieces, threshold);
-        let twin = TwinSpec {
-            pieces: shape.pieces.clone(),
+        let twin = WorldParts::in_arena(
+            shape.pieces.clone(),
             mass,
             moment,
             cog,
-            pusher_radius_px: radius_px,
-        };
+            crate::pusher::from_spec(spec, radius_px),
+        );
         Ok(Episode {
             block,
             contacts,
             graph,
             cands,
-            hull,
             inertia,
-            model,
             twin,
             goal: spec.goal,
             goal_pieces,
@@ -306,7 +297,7 @@ impl Episode {
         let pose = [state[2], state[3], state[4]];
         self.pusher_id.observe(pusher);
         match self.tracker.as_mut() {
-            Some(t) => t.observe(pusher, &self.model),
+            Some(t) => t.observe(pusher, &self.twin.pusher),
             None => self.tracker = Some(PusherTracker::new(pusher)),
         }
         self.identify(state);
@@ -327,7 +318,7 @@ impl Episode {
                     if matches!(self.phase, Phase::Plan) {
                         // Nothing feasible from here: back off and plan again next step.
                         action = Some(super::recovery::back_off(
-                            &self.block.polygon,
+                            self.block.polygon(),
                             pose,
                             p,
                             self.radius_px,
@@ -362,7 +353,7 @@ impl Episode {
                         self.phase = Phase::Plan;
                         continue;
                     }
-                    action = Some(follower.action(p, v, &self.model, &cfg.exec));
+                    action = Some(follower.action(p, v, &self.twin.pusher, &cfg.exec));
                     self.phase = Phase::Approach {
                         follower,
                         push,
@@ -380,7 +371,7 @@ impl Episode {
                     }
                     let mut prm = cfg.exec;
                     prm.free_accel_px = 3.0;
-                    action = Some(follower.action(p, v, &self.model, &prm));
+                    action = Some(follower.action(p, v, &self.twin.pusher, &prm));
                     self.phase = Phase::Sweep {
                         follower,
                         steps_left: steps_left - 1,
@@ -392,7 +383,7 @@ impl Episode {
                     let ctx = PushCtx {
                         contacts: &self.contacts,
                         inertia: self.inertia,
-                        model: &self.model,
+                        model: &self.twin.pusher,
                         prm: &cfg.exec,
                         distance2: &d2,
                     };
@@ -412,9 +403,9 @@ impl Episode {
                 }
             }
         }
-        let a = clamp_action(action.unwrap_or(p), self.arena);
+        let a = clamp_to_box(action.unwrap_or(p), self.arena);
         if let Some(t) = self.tracker.as_mut() {
-            t.act(a, &self.model);
+            t.act(a, &self.twin.pusher);
         }
         self.pusher_id.act(a);
         self.last_state = Some(state);
@@ -422,17 +413,17 @@ impl Episode {
         Ok(a)
     }
 
-    /// Online identification (see [`super::identify`]): refits the pusher gains when the
+    /// Online identification (see [`crate::model::identify`]): refits the pusher gains when the
     /// pusher model stops predicting the observed positions, and feeds clean single-contact
     /// steps to the mass-distribution estimate, which replaces the uniform-density prior
     /// between pushes when the spec withheld mass, moment and CoG.
     fn identify(&mut self, state: [f64; 5]) {
         let in_sync = self.tracker.as_ref().is_none_or(|t| t.in_sync);
         if !in_sync && !self.gains_given && self.pusher_id.len() >= 2 {
-            let fit = self.pusher_id.fit(&self.model);
-            if self.pusher_id.replay_error(&fit) < self.pusher_id.replay_error(&self.model) {
-                self.model = fit;
-                let v = self.pusher_id.velocity(&self.model);
+            let fit = self.pusher_id.fit(&self.twin.pusher);
+            if self.pusher_id.replay_error(&fit) < self.pusher_id.replay_error(&self.twin.pusher) {
+                self.twin.pusher = fit;
+                let v = self.pusher_id.velocity(&self.twin.pusher);
                 if let Some(t) = self.tracker.as_mut() {
                     t.velocity = v;
                 }
@@ -441,13 +432,13 @@ impl Episode {
         let Some(prev) = self.last_state else { return };
         let before = [prev[2], prev[3], prev[4]];
         let after = [state[2], state[3], state[4]];
-        let hull_ok = |pose| super::planner::block_in_arena(&self.hull, pose, 3.0);
+        let hull_ok = |pose| super::planner::block_in_arena(&self.block.shape.hull, pose, 3.0);
         if !hull_ok(before) || !hull_ok(after) {
             return;
         }
         let b0 = to_body(before, [prev[0], prev[1]]);
         let b1 = to_body(after, [state[0], state[1]]);
-        let poly = &self.block.polygon;
+        let poly = self.block.polygon();
         let touching = |b| poly.signed_distance(b) < self.radius_px + 0.3;
         if !touching(b0) || !touching(b1) {
             return;
@@ -477,7 +468,7 @@ impl Episode {
         if est != self.inertia {
             self.inertia = est;
             candidates::reweigh(&mut self.cands, &self.contacts, &self.inertia);
-            self.twin.cog = est.cog;
+            self.twin.center_of_gravity = est.cog;
             self.twin.moment = est.inertia_ratio_px2 * self.twin.mass;
         }
     }
@@ -503,19 +494,18 @@ impl Episode {
         let f = cfg.exec.free_speed_px;
         path.speed_px = super::approach::safe_speed(
             &path.points,
-            &self.block.polygon,
+            self.block.polygon(),
             pose,
             self.radius_px,
             p,
             v,
-            &self.model,
+            &self.twin.pusher,
             &cfg.exec,
             &[f, 0.6 * f, 0.35 * f, 0.2 * f],
         )?;
         let push = PushState::new(contact, target, planned_px);
         let out = super::rollout::run(
             &self.twin,
-            &self.model,
             ctx,
             self.arena,
             pose,
@@ -544,7 +534,6 @@ impl Episode {
         let ctx = SamplerCtx {
             block: &self.block,
             twin: &self.twin,
-            model: &self.model,
             exec: &cfg.exec,
             check,
             arena: self.arena,
@@ -570,10 +559,10 @@ impl Episode {
     /// Plans from the observed state; returns the phase to enter.
     fn plan(&self, pose: [f64; 3], p: Point, v: Point, cfg: &MpcConfig) -> Phase {
         let body_p = to_body(pose, p);
-        let clear = self.block.polygon.signed_distance(body_p) - self.radius_px;
+        let clear = self.block.polygon().signed_distance(body_p) - self.radius_px;
         let src =
             self.graph
-                .distances_from(&self.block.polygon, body_p, pose, clear + self.radius_px);
+                .distances_from(self.block.polygon(), body_p, pose, clear + self.radius_px);
         let scene = Scene {
             block: &self.block,
             contacts: &self.contacts,
@@ -587,13 +576,18 @@ impl Episode {
             prm: &cfg.plan,
         };
         let t0 = std::time::Instant::now();
-        let plans = scene.plan(&self.hull, pose, &src, 2 * cfg.twin_candidates.max(1));
+        let plans = scene.plan(
+            &self.block.shape.hull,
+            pose,
+            &src,
+            2 * cfg.twin_candidates.max(1),
+        );
         if cfg.verbose {
             eprintln!(
                 "plan at step {}: {} plans, reachable nodes {}, search {:.1} ms",
                 self.steps,
                 plans.len(),
-                src.dist_px.iter().filter(|d| d.is_finite()).count(),
+                src.paths.dist_px.iter().filter(|d| d.is_finite()).count(),
                 t0.elapsed().as_secs_f64() * 1e3
             );
         }
@@ -601,7 +595,7 @@ impl Episode {
         let ctx = PushCtx {
             contacts: &self.contacts,
             inertia: self.inertia,
-            model: &self.model,
+            model: &self.twin.pusher,
             prm: &cfg.exec,
             distance2: &d2,
         };
@@ -663,9 +657,9 @@ impl Episode {
                         // Roll the second push out from where the twin left the first.
                         let g = equivalent_pose(self.goal, &self.block.symmetries[plan.equivalent]);
                         let bp = to_body(out.end_pose, out.pusher);
-                        let clear2 = self.block.polygon.signed_distance(bp);
+                        let clear2 = self.block.polygon().signed_distance(bp);
                         let src2 = self.graph.distances_from(
-                            &self.block.polygon,
+                            self.block.polygon(),
                             bp,
                             out.end_pose,
                             clear2,

@@ -1,5 +1,5 @@
-//! Raw declarations of the Chipmunk 7.0.3 C API that pushbench uses (Debian's `libchipmunk-dev`,
-//! built with `cpFloat = double`). Layouts follow `/usr/include/chipmunk/*.h`.
+//! Raw declarations of the Chipmunk 7.0.3 C API that pushbench uses (built from Debian's source
+//! package by build.rs, `cpFloat = double`). Layouts follow `include/chipmunk/*.h`.
 
 #![allow(non_camel_case_types, non_snake_case, dead_code)]
 
@@ -167,14 +167,6 @@ unsafe extern "C" {
     pub fn cpShapeSetFilter(shape: *mut cpShape, filter: cpShapeFilter);
     pub fn cpShapeSetUserData(shape: *mut cpShape, data: *mut c_void);
     pub fn cpShapeGetUserData(shape: *const cpShape) -> *mut c_void;
-    pub fn cpShapeGetCenterOfGravity(shape: *const cpShape) -> cpVect;
 
     pub fn cpArbiterGetCount(arb: *const cpArbiter) -> c_int;
-    pub fn cpMomentForPoly(
-        mass: f64,
-        count: c_int,
-        verts: *const cpVect,
-        offset: cpVect,
-        radius: f64,
-    ) -> f64;
 }

@@ -98,8 +98,9 @@ fn a(p: ffi::cpVect) -> [f64; 2] {
     [p.x, p.y]
 }
 
-/// Creates a space while Debian's debug build prints its one-time banner, with stdout
-/// pointed at /dev/null so the banner never reaches pushbench's JSON output.
+/// Creates a space with stdout pointed at /dev/null the first time, so the one-time banner of
+/// a debug build of Chipmunk (Debian's `libchipmunk.so`, which build.rs links when the source
+/// is missing) never reaches pushbench's JSON output. The `-DNDEBUG` build prints none.
 fn new_space_quietly() -> *mut ffi::cpSpace {
     let mut space = std::ptr::null_mut();
     BANNER.call_once(|| {
@@ -286,12 +287,6 @@ impl Space {
             let n = ffi::cpPolyShapeGetCount(s);
             (0..n).map(|i| a(ffi::cpPolyShapeGetVert(s, i))).collect()
         }
-    }
-
-    /// `cpShapeGetCenterOfGravity`, body coordinates, px.
-    pub fn shape_center_of_gravity(&self, shape: ShapeId) -> [f64; 2] {
-        // SAFETY: valid shape owned by self.
-        unsafe { a(ffi::cpShapeGetCenterOfGravity(self.shape(shape))) }
     }
 
     /// `cpShapeSetFilter` with group 0 and the given category and mask bits.
@@ -541,14 +536,6 @@ impl Drop for Space {
             ffi::cpSpaceFree(space);
         }
     }
-}
-
-/// `cpMomentForPoly(mass, verts, offset, radius)`: the moment of inertia of a polygon about
-/// the body origin, mass·px² (pymunk's `moment_for_poly`).
-pub fn moment_for_poly(mass: f64, verts: &[[f64; 2]], offset: [f64; 2], radius: f64) -> f64 {
-    let cv: Vec<ffi::cpVect> = verts.iter().map(|&p| v(p)).collect();
-    // SAFETY: `cv` holds `len` vertices and outlives the call.
-    unsafe { ffi::cpMomentForPoly(mass, cv.len() as c_int, cv.as_ptr(), v(offset), radius) }
 }
 
 /// A free-standing body used only for its transform (gym_pusht's `get_goal_pose_body`):

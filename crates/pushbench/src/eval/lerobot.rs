@@ -19,14 +19,13 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 use anyhow::{Context, bail};
-use pushbench_sim::env::Env;
+use pushbench_harness::episode::env_config;
+use pushbench_harness::{Embodiment, EpisodeKey, EpisodeResult, Failure, World};
 use serde::Deserialize;
 
 use super::Selection;
-use super::episode::{EpisodeResult, Failure, env_config};
-use super::runner::{RunOutcome, RunPlan, VideoMode, VideoPlan, label, video_name};
-use super::selection::EpisodeKey;
-use crate::video::GifRecorder;
+use super::pool::{RunOutcome, RunPlan, VideoMode, VideoPlan, label, video_name};
+use crate::output::gif::GifRecorder;
 
 /// The controller prefix of a LeRobot policy.
 pub const PREFIX: &str = "lerobot:";
@@ -160,6 +159,13 @@ pub fn run(
     if policy.is_empty() {
         bail!("--controller lerobot:PATH needs the policy folder (or hub id) after `lerobot:`");
     }
+    if plan.opts.embodiment != Embodiment::Planar {
+        bail!(
+            "--controller lerobot:PATH runs in the planar world only (LeRobot's Push-T \
+             policies see gym_pusht's observations), not --embodiment {}",
+            plan.opts.embodiment.name()
+        );
+    }
     let result_path = std::env::temp_dir().join(format!(
         "pushbench-lerobot-{}-{}.json",
         std::process::id(),
@@ -289,8 +295,8 @@ fn replay_video(
     actions: &[[f64; 2]],
     expected: &EpisodeResult,
 ) -> anyhow::Result<Option<String>> {
-    let mut env = Env::new(env_config(key, &plan.opts))?;
-    env.reset(Some(key.seed));
+    let mut env = World::new(plan.opts.embodiment, env_config(key, &plan.opts))?;
+    env.reset(key.seed)?;
     let name = video_name(key);
     let tmp: PathBuf = video.dir.join(format!(".{name}.part"));
     let mut recorder = GifRecorder::create(&tmp, video.size_px, &label(key))?;
@@ -319,8 +325,8 @@ fn replay_video(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::eval::episode::EpisodeOptions;
     use pushbench_control::ObsKind;
+    use pushbench_harness::EpisodeOptions;
     use pushbench_sim::spec::Visibility;
 
     fn plan(keys: Vec<EpisodeKey>) -> RunPlan {
@@ -332,6 +338,7 @@ mod tests {
                 camera_size_px: 96,
                 random_goal: false,
                 max_steps: Some(5),
+                embodiment: Embodiment::Planar,
             },
             controller: "lerobot:x".into(),
             ext_timeout: std::time::Duration::from_secs(1),

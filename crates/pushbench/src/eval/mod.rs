@@ -1,15 +1,16 @@
-//! `pushbench eval`: runs a benchmark and reports the paper's metrics.
+//! Evaluation: runs a benchmark through the harness's episode runner and reports the
+//! paper's metrics (`pushbench eval`, and the curriculum's practice and exam runs, all go
+//! through [`evaluate`]).
 //!
-//! Module map: [`selection`] (seeds, letters), [`episode`] (one episode), [`runner`] (the
-//! parallel pool), [`metrics`] (the metric definitions), [`summary`] (the summary object),
-//! [`table`] (the text report), [`output`] (the files of `--out`). Practice and exam runs of
-//! the curriculum go through [`evaluate`] too.
+//! Module map: [`selection`] (seeds, letters), [`pool`] (the parallel pool of episodes, with
+//! videos), [`metrics`] (the metric definitions), [`summary`] (the summary object),
+//! [`table`] (the text report), [`files`] (the files of `--out`). One episode is
+//! `pushbench_harness::run_episode`.
 
-pub mod episode;
+pub mod files;
 pub mod lerobot;
 pub mod metrics;
-pub mod output;
-pub mod runner;
+pub mod pool;
 pub mod selection;
 pub mod summary;
 pub mod table;
@@ -20,62 +21,19 @@ use std::time::Duration;
 
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
-use pushbench_control::{ObsKind, registry};
-use pushbench_sim::env::{Env, EnvConfig, Task};
-use pushbench_sim::spec::Visibility;
+use pushbench_control::registry;
+use pushbench_harness::{Embodiment, EpisodeOptions, World};
+use pushbench_sim::env::{EnvConfig, Task};
 
-use self::episode::EpisodeOptions;
-use self::runner::{RunPlan, VideoMode, VideoPlan};
-use self::selection::{LetterList, SeedRange};
+use self::pool::{RunPlan, VideoMode, VideoPlan};
+use self::selection::SeedRange;
 use self::summary::{RunConfig, Summary};
+use crate::args::{EmbodimentArg, ObsArg, VisibilityArg};
 use crate::figures;
-use crate::task_args::TaskKind;
-use crate::video::DEFAULT_VIDEO_SIZE_PX;
+use crate::output::gif::DEFAULT_VIDEO_SIZE_PX;
 
 /// Most episodes one run accepts (each result is kept in memory until the end).
 pub const MAX_EPISODES: u64 = 1_000_000;
-
-/// `--obs`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ObsArg {
-    /// gym_pusht's 5-value state.
-    State,
-    /// RGB camera frames only.
-    #[value(alias = "pixels")]
-    Vision,
-}
-
-impl ObsArg {
-    /// As the controller crate's kind.
-    pub fn kind(self) -> ObsKind {
-        match self {
-            ObsArg::State => ObsKind::State,
-            ObsArg::Vision => ObsKind::Vision,
-        }
-    }
-}
-
-/// `--visibility`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum VisibilityArg {
-    /// Polygon, pusher radius, mass, inertia, friction, PD gains, time step.
-    Full,
-    /// Polygon and pusher radius only.
-    Shape,
-    /// No geometry.
-    Blind,
-}
-
-impl VisibilityArg {
-    /// As the simulator's visibility.
-    pub fn visibility(self) -> Visibility {
-        match self {
-            VisibilityArg::Full => Visibility::Full,
-            VisibilityArg::Shape => Visibility::Shape,
-            VisibilityArg::Blind => Visibility::Blind,
-        }
-    }
-}
 
 /// Options shared by `eval`, `practice` and `exam`.
 #[derive(Debug, Clone, Args)]
@@ -118,6 +76,10 @@ pub struct RunArgs {
     /// Print only the summary JSON object.
     #[arg(long)]
     pub json: bool,
+    /// Who pushes: the planar disc (gym_pusht's world), or a Franka Panda or UR5e with a
+    /// stick on a table in 3-D (MuJoCo; docs/arms.md).
+    #[arg(long, value_enum, default_value = "planar")]
+    pub embodiment: EmbodimentArg,
     /// lerobot:PATH only: environments per inference batch (lerobot-eval's
     /// --eval.batch_size) [default: min(50, seeds)].
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=4096))]
@@ -126,23 +88,6 @@ pub struct RunArgs {
     /// policy config's].
     #[arg(long)]
     pub device: Option<String>,
-}
-
-/// Arguments of `pushbench eval`.
-#[derive(Debug, Clone, Args)]
-pub struct EvalArgs {
-    /// The task.
-    #[arg(long, value_enum, default_value = "push-t")]
-    pub task: TaskKind,
-    /// Letters of an alphabet run, comma-separated (e.g. B,C,G) [default: all 26].
-    #[arg(long, value_parser = LetterList::parse)]
-    pub letters: Option<LetterList>,
-    /// Seeds, `A..B` with both ends included, or one seed [default: 0..199 for Push-T,
-    /// 0..24 per letter for the alphabet].
-    #[arg(long, value_parser = SeedRange::parse)]
-    pub seeds: Option<SeedRange>,
-    #[command(flatten)]
-    pub run: RunArgs,
 }
 
 /// What [`evaluate`] runs: the task side of a run.
@@ -203,7 +148,7 @@ pub fn evaluate(sel: &Selection, args: &RunArgs) -> anyhow::Result<Evaluation> {
         Some(ls) => ls.iter().map(|&c| Task::Alphabet(c)).collect(),
     };
     for &task in &tasks {
-        Env::new(EnvConfig::benchmark(task))
+        World::new(args.embodiment.embodiment(), EnvConfig::benchmark(task))
             .with_context(|| format!("building the {} world", task_name(task)))?;
     }
     if args.video != VideoMode::None && args.out.is_none() {
@@ -242,6 +187,7 @@ pub fn evaluate(sel: &Selection, args: &RunArgs) -> anyhow::Result<Evaluation> {
         camera_size_px: args.camera_size as usize,
         random_goal: args.random_goal,
         max_steps: args.max_steps,
+        embodiment: args.embodiment.embodiment(),
     };
     let plan = RunPlan {
         keys,
@@ -261,7 +207,7 @@ pub fn evaluate(sel: &Selection, args: &RunArgs) -> anyhow::Result<Evaluation> {
             let lr = lerobot::run(policy, sel, &plan, &options)?;
             (lr.outcome, Some((lr.obs, lr.eval_info)))
         }
-        None => (runner::run(&plan)?, None),
+        None => (pool::run(&plan)?, None),
     };
     let task_kind = if sel.letters.is_some() {
         "alphabet"
@@ -289,17 +235,18 @@ pub fn evaluate(sel: &Selection, args: &RunArgs) -> anyhow::Result<Evaluation> {
             .unwrap_or(first_task(sel).default_max_steps()),
         jobs,
     };
-    let summary = Summary::build(config, &outcome.results, outcome.wall_s);
+    let mut summary = Summary::build(config, &outcome.results, outcome.wall_s);
+    summary.embodiment = opts.embodiment.name().to_string();
     let mut written = Vec::new();
     let mut warnings = outcome.warnings;
     if let Some(dir) = &args.out {
-        let rows = output::rows(task_kind, &outcome.results);
-        let states = output::final_states(task_kind, opts.random_goal, &outcome.results);
-        output::write_all(dir, &summary, &rows, &states)?;
+        let rows = files::rows(task_kind, &outcome.results);
+        let states = files::final_states(task_kind, opts.random_goal, &outcome.results);
+        files::write_all(dir, &summary, &rows, &states)?;
         written.extend(["summary.json", "episodes.csv", "final_states.json"].map(|f| dir.join(f)));
         if let Some((_, info)) = &lerobot_run {
             let path = dir.join("eval_info.json");
-            crate::atomic::write(&path, &serde_json::to_vec_pretty(info)?)?;
+            crate::output::atomic::write(&path, &serde_json::to_vec_pretty(info)?)?;
             written.push(path);
         }
         let tiles = tiles_of(&rows, &states);
@@ -324,10 +271,10 @@ fn task_name(task: Task) -> String {
 
 /// Joins episode rows with their final states into figure tiles.
 pub fn tiles_of(
-    rows: &[output::EpisodeRow],
-    states: &output::FinalStates,
+    rows: &[files::EpisodeRow],
+    states: &files::FinalStates,
 ) -> Vec<figures::tiles::Tile> {
-    let by_key: std::collections::HashMap<(Option<char>, u64), &output::FinalState> = states
+    let by_key: std::collections::HashMap<(Option<char>, u64), &files::FinalState> = states
         .episodes
         .iter()
         .map(|s| ((s.letter, s.seed), s))
@@ -369,7 +316,12 @@ pub fn write_figures(
         } else {
             "failures first"
         };
-        let title = format!("{what}, {}: final states", c.controller);
+        let arm = match summary.embodiment() {
+            Embodiment::Planar => String::new(),
+            Embodiment::Franka => " (Franka Panda)".to_string(),
+            Embodiment::Ur5e => " (UR5e)".to_string(),
+        };
+        let title = format!("{what}{arm}, {}: final states", c.controller);
         let subtitle = format!(
             "{} of {} episodes ({rule}); goal green, block grey, pusher blue; red frame = failure",
             chosen.len(),
@@ -383,6 +335,7 @@ pub fn write_figures(
             &chosen,
             c.random_goal,
             figures::tiles::TILE_PX,
+            summary.embodiment(),
         )
         .context("drawing tiles.png")?;
         written.push(path);
@@ -425,30 +378,4 @@ pub fn print(ev: &Evaluation, json: bool) -> anyhow::Result<()> {
     }
     out.flush()?;
     Ok(())
-}
-
-/// Runs `pushbench eval`.
-pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
-    let letters = match (args.task, &args.letters) {
-        (TaskKind::PushT, Some(_)) => bail!("--letters only applies to --task alphabet"),
-        (TaskKind::PushT, None) => None,
-        (TaskKind::Alphabet, l) => Some(
-            l.as_ref()
-                .map_or_else(selection::all_letters, |l| l.0.clone()),
-        ),
-    };
-    let default_seeds = if letters.is_some() {
-        SeedRange { first: 0, last: 24 }
-    } else {
-        SeedRange {
-            first: 0,
-            last: 199,
-        }
-    };
-    let sel = Selection {
-        letters,
-        seeds: args.seeds.unwrap_or(default_seeds),
-    };
-    let ev = evaluate(&sel, &args.run)?;
-    print(&ev, args.run.json)
 }

@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use pushbench_sim::env::Task;
+use pushbench_harness::EpisodeKey;
 
 /// An inclusive range of reset seeds: `0..199` is 200 seeds, `5` is one.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -47,7 +47,13 @@ impl SeedRange {
 
     /// The first `n` seeds from 0: `0..n-1`.
     pub fn first_n(n: u64) -> Option<SeedRange> {
-        n.checked_sub(1).map(|last| SeedRange { first: 0, last })
+        SeedRange::starting_at(0, n)
+    }
+
+    /// `n` seeds from `first`: `first..first+n-1` (None if `n` is 0 or the end overflows).
+    pub fn starting_at(first: u64, n: u64) -> Option<SeedRange> {
+        let last = first.checked_add(n.checked_sub(1)?)?;
+        Some(SeedRange { first, last })
     }
 }
 
@@ -100,25 +106,6 @@ impl LetterList {
     }
 }
 
-/// One episode to run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub struct EpisodeKey {
-    /// The letter (None for Push-T); sorts before the seed, so results group by letter.
-    pub letter: Option<char>,
-    /// The reset seed.
-    pub seed: u64,
-}
-
-impl EpisodeKey {
-    /// The task of this episode.
-    pub fn task(&self) -> Task {
-        match self.letter {
-            Some(c) => Task::Alphabet(c),
-            None => Task::PushT,
-        }
-    }
-}
-
 /// Every episode of a run, sorted by (letter, seed): Push-T when `letters` is None.
 pub fn episodes(letters: Option<&[char]>, seeds: SeedRange) -> Vec<EpisodeKey> {
     let mut keys: Vec<EpisodeKey> = match letters {
@@ -140,10 +127,9 @@ pub fn episodes(letters: Option<&[char]>, seeds: SeedRange) -> Vec<EpisodeKey> {
     keys
 }
 
-#[cfg(test)]
 impl SeedRange {
     /// The number of seeds.
-    fn count(&self) -> u64 {
+    pub fn count(&self) -> u64 {
         self.last - self.first + 1
     }
 }

@@ -12,17 +12,17 @@
 
 use pushbench_sim::geometry::Point;
 
-use super::pusher::PusherModel;
-use super::shape::BlockShape;
+use super::frame::ComFrameShape;
 use crate::dubins::algorithm::FlatPushing;
 use pushbench_planar::geometry::cross;
 use pushbench_planar::geometry::{Pose, norm_hypot, rotate, sub, to_body, wrap_angle};
+use pushbench_planar::pusher::{PusherModel, PusherState};
 
 /// The quasi-static one-step model of pusher and block.
 #[derive(Debug, Clone, Copy)]
 pub struct StepModel<'a> {
     /// The block.
-    pub shape: &'a BlockShape,
+    pub shape: &'a ComFrameShape,
     /// The pusher's PD.
     pub pusher: &'a PusherModel,
     /// Pusher radius, px.
@@ -62,10 +62,10 @@ impl StepModel<'_> {
         target: Point,
     ) -> StepState {
         let c2 = self.shape.limit_surface.c2();
-        let dt = self.pusher.step_s() / f64::from(self.pusher.substeps());
+        let dt = self.pusher.dt_s();
         let (mut pose, mut bv, mut p, mut v) = (pose, block_vel, p, v);
         for _ in 0..self.pusher.substeps() {
-            (p, v) = self.pusher.substep(p, v, target);
+            PusherState { p, v } = self.pusher.substep(PusherState { p, v }, target);
             pose = [
                 pose[0] + bv[0] * dt,
                 pose[1] + bv[1] * dt,
@@ -73,7 +73,7 @@ impl StepModel<'_> {
             ];
             bv = [0.0; 3];
             let pb = to_body(pose, p);
-            let c = self.shape.closest(pb);
+            let c = self.shape.geometry.closest_feature(pb);
             let depth = self.radius_px - c.distance_px;
             let d = sub(c.point, pb);
             let len = norm_hypot(d);

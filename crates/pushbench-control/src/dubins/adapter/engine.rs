@@ -5,17 +5,17 @@
 //! short of the goal. A pusher that starts inside the letter's outline (in a hole) escapes
 //! through the nearest outer edge first.
 
+use pushbench_planar::pusher::{PusherModel, PusherState};
 use pushbench_sim::geometry::Point;
 use pushbench_sim::spec::TaskSpec;
 
 use super::approach::Route;
 use super::arena::Arena;
 use super::config::AdapterConfig;
-use super::contacts::{ContactSite, contact_sites};
+use super::frame::ComFrameShape;
 use super::goal::GoalSet;
 use super::identify::Probe;
-use super::pusher::PusherModel;
-use super::shape::BlockShape;
+use super::sites::{ContactSite, contact_sites};
 use crate::ControlError;
 use crate::dubins::algorithm::{DubinsPath, FlatPushing, Stabilizer};
 use pushbench_planar::geometry::{Pose, norm_hypot, sub, to_body, to_world, wrap_angle};
@@ -80,7 +80,7 @@ enum Next {
 #[derive(Debug, Clone)]
 pub struct Adapter {
     cfg: AdapterConfig,
-    shape: BlockShape,
+    shape: ComFrameShape,
     sites: Vec<ContactSite>,
     goals: GoalSet,
     model: PusherModel,
@@ -105,7 +105,7 @@ pub struct Adapter {
 impl Adapter {
     /// Builds the adapter for one episode from the task specification.
     pub fn new(cfg: AdapterConfig, spec: &TaskSpec) -> Result<Adapter, ControlError> {
-        let shape = BlockShape::from_spec(spec)?;
+        let shape = ComFrameShape::from_spec(spec)?;
         let radius_px = spec
             .pusher_radius
             .ok_or(ControlError::MissingSpec("the pusher radius"))?;
@@ -121,7 +121,7 @@ impl Adapter {
             stab: Stabilizer {
                 length_px: cfg.feedback_length_px,
             },
-            model: PusherModel::from_spec(spec),
+            model: crate::pusher::from_spec(spec, radius_px),
             arena: Arena { bounds: spec.arena },
             cfg,
             shape,
@@ -178,6 +178,14 @@ impl Adapter {
     }
 
     /// The contact sites found on the letter.
+    /// The target that best puts the pusher at `p_des` (px) moving at `v_des` (px/s) after one
+    /// step, velocity errors weighted by `vel_weight` px per px/step of error.
+    fn target(&self, p: Point, v: Point, p_des: Point, v_des: Point, vel_weight: f64) -> Point {
+        let w = vel_weight * self.model.step_s();
+        self.model
+            .action_for(PusherState { p, v }, p_des, v_des, w * w)
+    }
+
     pub fn sites(&self) -> &[ContactSite] {
         &self.sites
     }
@@ -219,7 +227,7 @@ impl Adapter {
                 Next::Go(next) => self.phase = next,
             }
         }
-        let a = action.unwrap_or_else(|| self.model.target(p, v, p, [0.0, 0.0], 1.0));
+        let a = action.unwrap_or_else(|| self.target(p, v, p, [0.0, 0.0], 1.0));
         let a = self.arena.clamp_action(a);
         if !(a[0].is_finite() && a[1].is_finite()) {
             return Err(ControlError::Invalid(
@@ -244,7 +252,9 @@ impl Adapter {
 
     fn on_select(&mut self, p: Point, v: Point, pose: Pose) -> Next {
         let pb = to_body(pose, p);
-        if self.shape.inside_exterior(pb) && self.shape.signed_distance(pb) > -self.radius_px {
+        if self.shape.geometry.inside_exterior(pb)
+            && self.shape.geometry.signed_distance_hypot(pb) > -self.radius_px
+        {
             // Inside a hole (or deep in the material): leave through the nearest outer edge.
             let c = self.exterior_exit(pb);
             return Next::Go(Phase::Escape(to_world(pose, c)));
@@ -252,7 +262,7 @@ impl Adapter {
         match self.select(p, pose) {
             Some((eng, None)) => Next::Go(Phase::Track(eng, Progress::default())),
             Some((eng, Some(wps))) => Next::Go(Phase::Approach(eng, Route::new(p, wps))),
-            None => Next::Act(self.model.target(p, v, p, [0.0, 0.0], 1.0), Phase::Select),
+            None => Next::Act(self.target(p, v, p, [0.0, 0.0], 1.0), Phase::Select),
         }
     }
 
@@ -274,14 +284,15 @@ impl Adapter {
         let dir = route.direction();
         let v_des = [dir[0] * next_px / step_s, dir[1] * next_px / step_s];
         Next::Act(
-            self.model.target(p, v, p_des, v_des, 0.2),
+            self.target(p, v, p_des, v_des, 0.2),
             Phase::Approach(eng, route),
         )
     }
 
     fn on_escape(&mut self, target: Point, p: Point, v: Point, pose: Pose) -> Next {
         let pb = to_body(pose, p);
-        if !self.shape.inside_exterior(pb) && self.shape.signed_distance(pb) > self.radius_px + 2.0
+        if !self.shape.geometry.inside_exterior(pb)
+            && self.shape.geometry.signed_distance_hypot(pb) > self.radius_px + 2.0
         {
             return Next::Go(Phase::Select);
         }
@@ -294,14 +305,14 @@ impl Adapter {
             p
         };
         Next::Act(
-            self.model.target(p, v, p_des, [0.0, 0.0], 0.5),
+            self.target(p, v, p_des, [0.0, 0.0], 0.5),
             Phase::Escape(target),
         )
     }
 
     /// A point outside the exterior ring beyond its nearest edge, body frame.
     fn exterior_exit(&self, pb: Point) -> Point {
-        let ext = self.shape.exterior();
+        let ext = self.shape.geometry.exterior();
         let n = ext.len();
         let mut best = (f64::INFINITY, pb);
         for i in 0..n {

@@ -7,8 +7,8 @@ use pushbench_sim::geometry::Point;
 use super::{Adapter, Engagement, Next, Phase, Progress};
 use crate::dubins::adapter::command::{StepGoal, StepModel, solve_target};
 use crate::dubins::adapter::identify::{Probe, fit_gain};
-use crate::dubins::adapter::shape::Feature;
 use crate::dubins::algorithm::FlatPushing;
+use crate::model::shape::Feature;
 use pushbench_planar::geometry::{Pose, integrate_body_twist, norm_hypot, sub, to_body, to_world};
 
 /// Distance of the touched point from the corner beyond which the pusher has slipped off, px.
@@ -158,9 +158,7 @@ impl Adapter {
         let t = eng.flat.object_twist_per_px(kappa);
         let next = integrate_body_twist(pose, [t[0] * ds, t[1] * ds, t[2] * ds]);
         let body = self.pusher_body(eng, alpha, -self.cfg.press_px);
-        let guess = self
-            .model
-            .target(p, v, to_world(next, body), [0.0, 0.0], 0.0);
+        let guess = self.target(p, v, to_world(next, body), [0.0, 0.0], 0.0);
         if !self.cfg.step_model_conversion {
             return guess;
         }
@@ -196,7 +194,7 @@ impl Adapter {
         let pb = to_body(pose, p);
         let s = &self.sites[site];
         let gap = norm_hypot(sub(pb, s.point_px)) - self.radius_px;
-        let c = self.shape.closest(pb);
+        let c = self.shape.geometry.closest_feature(pb);
         let on = matches!(c.feature, Feature::Vertex { ring: 0, index } if index == s.vertex)
             || norm_hypot(sub(c.point, s.point_px)) < SLIP_PX;
         (gap, on)
