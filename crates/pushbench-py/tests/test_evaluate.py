@@ -73,6 +73,31 @@ def test_metrics_match_single_episodes_on_gym_pusht():
     assert summary["lerobot"]["overall"]["pc_success"] == pytest.approx(100 * summary["success_rate"])
 
 
+@needs_gym_pusht
+def test_an_escaped_block_runs_to_the_limit_as_on_gym_pusht():
+    """gym_pusht (and so lerobot-eval) has no escape rule: an episode whose block left the
+    arena runs on to the step limit, with gym_pusht's steps, coverage and rewards, and is
+    reported as `escaped`. Seed 2 of fixtures/soaks.json escapes at action index 29."""
+    seed, max_steps = 2, 60
+    actions = np.random.default_rng(1000 + seed).uniform(0, 512, size=(max_steps, 2))
+    step = {"i": 0}
+
+    def wild(obs, info):
+        a = actions[step["i"]][None, :].copy()
+        step["i"] += 1
+        return a
+
+    e = pushbench.evaluate(wild, seeds=str(seed), batch_size=1, max_steps=max_steps)[
+        "episode_results"][0]
+    env = gym.make("gym_pusht/PushT-v0", obs_type="state").unwrapped
+    env.reset(seed=seed)
+    steps = [env.step(a) for a in actions]
+    assert not any(terminated for _, _, terminated, _, _ in steps)
+    assert (e["success"], e["steps"], e["failure"]) == (False, max_steps, "escaped")
+    assert e["final_coverage"] == pytest.approx(steps[-1][4]["coverage"], abs=1e-9)
+    assert e["sum_reward"] == pytest.approx(sum(r for _, r, _, _, _ in steps), abs=1e-9)
+
+
 def test_lerobot_reward_mask_reaches_one_step_past_the_end():
     """lerobot-eval sums rewards up to one step past an episode's first done; a timed-out
     episode whose batch stops at the limit has nothing past it."""

@@ -13,9 +13,11 @@ gym_pusht's ``SyncVectorEnv``:
 - LeRobot's own numbers are computed the way ``lerobot-eval`` computes them (its reward mask
   reaches one step past an episode's end, into the autoreset episode), so ``pc_success``,
   ``avg_sum_reward`` and ``avg_max_reward`` are the ones it would print for the same episodes;
-- the paper's metrics come from the simulator: an episode ends at success, when the block
-  leaves the arena (``escaped``, a failure) or at the step limit (``timeout``), as in
-  ``pushbench eval`` (docs/harness.md); steps, pushes and final coverage are read at that end.
+- the paper's metrics come from the simulator: an episode ends where gym_pusht's ends, at
+  success or at the step limit, so steps, pushes and final coverage are those of
+  ``lerobot-eval`` on gym_pusht (read at that end). A block that left the arena does not end
+  the episode here (gym_pusht has no such rule, and the paper's LeRobot baseline was run
+  without it); such a failure is reported as ``escaped`` instead of ``timeout``.
 
 The alphabet runs one vector environment per letter, letters in the order given, like
 lerobot's tasks of a suite. Everything is deterministic for a deterministic policy.
@@ -84,6 +86,7 @@ class Episode:
     ``steps`` counts control steps to the episode's end; ``final_state`` is the state
     observation ``[ax, ay, bx, by, θ mod 2π]`` there (px, rad) and ``goal`` the goal pose
     ``[x px, y px, θ rad]``. ``failure`` is ``None`` on success, else ``timeout``, ``escaped``
+    (the block left the arena; the episode still ran to the limit, as on gym_pusht)
     or ``invalid action: ...``. ``sum_reward``, ``max_reward`` and ``lerobot_success`` are
     lerobot-eval's per-episode values. ``states``/``actions`` (the state after the reset and
     after every step, and every action) are kept only for the episodes ``record`` asks for.
@@ -264,10 +267,10 @@ def _run_batch(
             coverages[i].append(float(at_end["coverage"][i]))
             if terminated[i]:
                 finish(i, step + 1, at_end, True, None)
-            elif at_end["escaped"][i]:
-                finish(i, step + 1, at_end, False, "escaped")
             elif truncated[i] or step + 1 == max_steps:
-                finish(i, step + 1, at_end, False, "timeout")
+                # `escaped` stays set once the block has left the arena: it names the failure.
+                why = "escaped" if at_end["escaped"][i] else "timeout"
+                finish(i, step + 1, at_end, False, why)
         gym_done = stopped | gym_done
         if step + 1 == max_steps:
             gym_done = np.ones_like(gym_done)
