@@ -17,6 +17,20 @@ fn pushbench_with_python(args: &[&str], python: &str) -> Output {
         .expect("spawn pushbench")
 }
 
+/// `pushbench eval` of a policy folder that does not exist, run in `python`.
+fn eval_missing_policy(python: &str) -> Output {
+    pushbench_with_python(
+        &[
+            "eval",
+            "--controller",
+            "lerobot:/no/such/policy",
+            "--seeds",
+            "0",
+        ],
+        python,
+    )
+}
+
 /// Asserts a failed run with exit code 2, `needle` in its stderr and no Python traceback.
 fn assert_clear_error(out: &Output, needle: &str) {
     let err = String::from_utf8_lossy(&out.stderr);
@@ -78,16 +92,7 @@ fn lerobot_options_and_policies_are_checked_before_anything_runs() {
 
 #[test]
 fn a_missing_python_names_the_variable_to_set() {
-    let out = pushbench_with_python(
-        &[
-            "eval",
-            "--controller",
-            "lerobot:/no/such/policy",
-            "--seeds",
-            "0",
-        ],
-        "/no/such/python3",
-    );
+    let out = eval_missing_policy("/no/such/python3");
     assert_clear_error(
         &out,
         "set PUSHBENCH_PYTHON to a Python with pushbench and lerobot",
@@ -105,16 +110,7 @@ fn a_python_without_the_package_says_how_to_install_it() {
         use std::os::unix::fs::PermissionsExt;
         std::fs::set_permissions(&shim, std::fs::Permissions::from_mode(0o755)).unwrap();
     }
-    let out = pushbench_with_python(
-        &[
-            "eval",
-            "--controller",
-            "lerobot:/no/such/policy",
-            "--seeds",
-            "0",
-        ],
-        shim.to_str().unwrap(),
-    );
+    let out = eval_missing_policy(shim.to_str().unwrap());
     assert_clear_error(&out, "has no pushbench package: install it");
     std::fs::remove_dir_all(&dir).unwrap();
 }
