@@ -17,12 +17,16 @@
 // Small fixed-size matrices and pixel windows are clearer indexed than zipped.
 #![allow(clippy::needless_range_loop)]
 
+pub mod arm_fit;
+pub mod arm_segment;
+pub mod arm_view;
 pub mod basin;
 pub mod calibrate;
 pub mod contour;
 pub mod fit;
 pub mod goal;
 pub mod palette;
+pub mod perspective;
 pub mod pusher;
 pub mod render_check;
 pub mod segment;
@@ -39,6 +43,7 @@ use pushbench_sim::spec::{ShapeSpec, TaskSpec};
 use pushbench_sim::task::DEFAULT_GOAL;
 
 use crate::ControlError;
+use arm_view::ArmView;
 use basin::BasinCheck;
 use calibrate::{Calibration, Camera, arena_colour, calibrate, wall_distance};
 use fit::{Appearance, FINE_RAMP_PX, Fit, FitProblem, coarse_to_fine, warm_schedule};
@@ -97,6 +102,8 @@ pub struct Perception {
     basin: BasinCheck,
     render_check: RenderCheck,
     frames: usize,
+    /// The arm camera's state (arms worlds: the spec has a camera).
+    arm: Option<ArmView>,
 }
 
 impl Perception {
@@ -126,6 +133,7 @@ impl Perception {
         self.basin = BasinCheck::default();
         self.frames = 0;
         self.wall_zone.clear();
+        self.arm = None;
         Ok(())
     }
 
@@ -180,6 +188,9 @@ impl Perception {
     /// coasts on its prediction for up to [`MAX_LOST_FRAMES`] unreadable frames.
     pub fn observe(&mut self, frame: &Rgb8Image) -> Result<Estimate, ControlError> {
         let spec = self.spec.clone().ok_or(ControlError::NotReset)?;
+        if let Some(camera) = spec.camera.as_ref() {
+            return self.observe_arm(frame, &spec, camera);
+        }
         self.seg.update(frame)?;
         if let Some(cal) = &self.calibration
             && (cal.camera.width != frame.width || cal.camera.height != frame.height)

@@ -1,11 +1,19 @@
 //! The accuracy report as Markdown (what `pushbench perception` prints).
 
 use super::AccuracyReport;
+use crate::world::Embodiment;
 
 impl AccuracyReport {
     /// The report as a Markdown table (errors in world px and degrees).
     pub fn markdown(&self) -> String {
-        let mut s = format!(
+        let mut s = String::new();
+        if self.embodiment != Embodiment::Planar {
+            s.push_str(&format!(
+                "The {} world's calibrated perspective camera (the arm occludes the block and the tip).\n",
+                self.embodiment.name()
+            ));
+        }
+        s += &format!(
             "Perception accuracy at {0}×{0} ({1} visibility); errors in arena px (1 px at {0} = {2:.2} arena px) and degrees.\n\n",
             self.size_px,
             self.visibility.name(),
@@ -33,6 +41,28 @@ impl AccuracyReport {
                     ));
                 }
             }
+        }
+        if self.embodiment != Embodiment::Planar {
+            s.push_str("\nCoasted frames (the block mostly hidden: estimate held by the prediction), measured against the truth.\n\n| shape | coasted | median px | p99 px | max px | median ° | p99 ° | max ° |\n|---|---|---|---|---|---|---|---|\n");
+            for r in &self.rows {
+                let c = &r.coasted;
+                s.push_str(&format!(
+                    "| {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |\n",
+                    r.name,
+                    c.frames,
+                    c.median_px,
+                    c.p99_px,
+                    c.max_px,
+                    c.median_deg,
+                    c.p99_deg,
+                    c.max_deg
+                ));
+            }
+            let c = &self.overall_coasted;
+            s.push_str(&format!(
+                "\nCoasted overall: {} frames, position median {:.2} / p99 {:.2} px, angle median {:.2} / p99 {:.2}°.\n",
+                c.frames, c.median_px, c.p99_px, c.median_deg, c.p99_deg
+            ));
         }
         let o = &self.overall;
         s.push_str(&format!(

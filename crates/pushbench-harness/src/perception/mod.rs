@@ -54,6 +54,9 @@ pub struct AccuracyConfig {
     /// Time each frame (the fastest of [`TIMING_REPEATS`] runs on copies); off, the report's
     /// latencies are single runs and the measurement is 3× faster.
     pub timing: bool,
+    /// The world whose frames are measured: the planar look, or an arm's calibrated
+    /// perspective camera (the arm occluding the block and the tip).
+    pub embodiment: Embodiment,
 }
 
 impl AccuracyConfig {
@@ -74,6 +77,7 @@ impl AccuracyConfig {
             random_goal: false,
             near_symmetry_px: 0.0,
             timing: true,
+            embodiment: Embodiment::Planar,
         }
     }
 }
@@ -93,6 +97,9 @@ pub struct TaskAccuracy {
     pub searches: usize,
     /// Frames perception could not read (errors or coasting).
     pub failures: usize,
+    /// The coasted frames among the failures (the block mostly hidden, e.g. by the arm),
+    /// their estimates measured against the truth like the others.
+    pub coasted: ErrorStats,
     /// Under `blind`: how well the shape was recovered from the first frame (mean over
     /// episodes).
     pub shape: Option<ShapeQuality>,
@@ -112,6 +119,10 @@ pub struct AccuracyReport {
     pub rows: Vec<TaskAccuracy>,
     /// Every frame of every task.
     pub overall: ErrorStats,
+    /// Every coasted frame of every task.
+    pub overall_coasted: ErrorStats,
+    /// The world measured.
+    pub embodiment: Embodiment,
     /// Mean time per frame of `observe`, ms (the first frame's calibration excluded).
     pub latency_mean_ms: f64,
     /// 99th percentile time per frame, ms.
@@ -142,6 +153,7 @@ pub const BLIND_NEAR_SYMMETRY_PX: f64 = 2.0;
 struct TaskSamples {
     all: Samples,
     contact: Samples,
+    coasted: Samples,
     searches: usize,
     failures: usize,
     shapes: Vec<ShapeQuality>,
@@ -153,6 +165,7 @@ struct TaskSamples {
 #[derive(Default)]
 struct Totals {
     everything: Samples,
+    coasted: Samples,
     latency_ms: Vec<f64>,
     first_ms: Vec<f64>,
     lag: [f64; 2],
@@ -180,9 +193,14 @@ struct Meter<'a> {
 impl Meter<'_> {
     /// Resets perception with the spec at the measured visibility (after the world's reset,
     /// when a randomized goal is known).
-    fn start(&mut self, env: &World) -> Result<(), ControlError> {
-        let spec = TaskSpec::new(env.config(), env.goal(), self.cfg.visibility)
-            .map_err(|e| ControlError::Invalid(e.to_string()))?;
+    fn start(&mut self, env: &mut World) -> Result<(), ControlError> {
+        let spec = match env.embodiment() {
+            Embodiment::Planar => TaskSpec::new(env.config(), env.goal(), self.cfg.visibility)
+                .map_err(|e| ControlError::Invalid(e.to_string()))?,
+            _ => env
+                .spec(self.cfg.visibility)
+                .map_err(|e| ControlError::Invalid(e.to_string()))?,
+        };
         self.perception.reset(&spec)
     }
 
@@ -242,7 +260,14 @@ impl Meter<'_> {
                     self.task.contact.push(dp, da, dpu);
                 }
             }
-            _ => self.task.failures += 1,
+            Ok(e) => {
+                self.task.failures += 1;
+                let truth = [obs[2], obs[3], obs[4]];
+                let (dp, da) = pose_error_under(self.truth, e.block_pose, truth, self.order);
+                let dpu = (e.state[0] - obs[0]).hypot(e.state[1] - obs[1]);
+                self.task.coasted.push(dp, da, dpu);
+            }
+            Err(_) => self.task.failures += 1,
         }
     }
 
@@ -311,7 +336,7 @@ pub fn accuracy_report(cfg: &AccuracyConfig) -> Result<AccuracyReport, HarnessEr
         camera_size_px: cfg.size_px,
         random_goal: cfg.random_goal,
         max_steps: Some(max_steps),
-        embodiment: Embodiment::Planar,
+        embodiment: cfg.embodiment,
     };
     let mut rows = Vec::new();
     let mut totals = Totals::default();
@@ -349,6 +374,7 @@ pub fn accuracy_report(cfg: &AccuracyConfig) -> Result<AccuracyReport, HarnessEr
             meter.finish();
         }
         totals.everything.extend(&samples.all);
+        totals.coasted.extend(&samples.coasted);
         let blind = cfg.visibility == Visibility::Blind;
         rows.push(TaskAccuracy {
             name: block.name.clone(),
@@ -357,6 +383,7 @@ pub fn accuracy_report(cfg: &AccuracyConfig) -> Result<AccuracyReport, HarnessEr
             contact: samples.contact.stats(),
             searches: samples.searches,
             failures: samples.failures,
+            coasted: samples.coasted.stats(),
             shape: blind.then(|| mean_quality(&samples.shapes, samples.shape_failures)),
             shape_final: blind.then(|| mean_quality(&samples.shapes_final, samples.shape_failures)),
         });
@@ -368,6 +395,8 @@ pub fn accuracy_report(cfg: &AccuracyConfig) -> Result<AccuracyReport, HarnessEr
         visibility: cfg.visibility,
         rows,
         overall: totals.everything.stats(),
+        overall_coasted: totals.coasted.stats(),
+        embodiment: cfg.embodiment,
         latency_mean_ms: mean(&totals.latency_ms),
         latency_p99_ms: quantile(&totals.latency_ms, 0.99),
         first_frame_mean_ms: mean(&totals.first_ms),

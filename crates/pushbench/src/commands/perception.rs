@@ -5,6 +5,7 @@
 use anyhow::Context;
 use clap::Args;
 use pushbench_harness::perception::{AccuracyConfig, accuracy_report};
+use pushbench_harness::world::Embodiment;
 use pushbench_sim::env::Task;
 use pushbench_sim::spec::Visibility;
 
@@ -34,6 +35,10 @@ pub struct PerceptionArgs {
     /// Also compare angles modulo near symmetries within this many px (blind: at least 2).
     #[arg(long, default_value_t = 0.0, value_name = "PX")]
     pub near_symmetry_px: f64,
+    /// World whose frames are measured: `planar` (gym_pusht's look) or an arm's calibrated
+    /// camera (`franka`, `ur5e`).
+    #[arg(long, default_value = "planar")]
+    pub embodiment: String,
 }
 
 /// Runs the report and prints it as Markdown.
@@ -69,6 +74,7 @@ pub fn run(args: &PerceptionArgs) -> anyhow::Result<()> {
         "--near-symmetry-px must be a non-negative number"
     );
     cfg.near_symmetry_px = args.near_symmetry_px;
+    cfg.embodiment = Embodiment::parse(&args.embodiment).context("--embodiment")?;
     let report = accuracy_report(&cfg)?;
     print!("{}", report.markdown());
     Ok(())

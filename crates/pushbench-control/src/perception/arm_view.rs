@@ -1,0 +1,210 @@
+//! The arm camera's every-frame path of [`Perception`]: the same per-episode state, template,
+//! tracker and [`Estimate`] as the planar path, with the perspective camera of the spec as
+//! the variable part (the planar path runs unchanged when the spec has no camera).
+//!
+//! Per frame: classify the pixels ([`arm_segment`](super::arm_segment)), fit the tip near
+//! its prediction and the block's top face warm from its prediction
+//! ([`arm_fit`](super::arm_fit)); a fit the frame does not support (residual too high) falls
+//! back to a global search over the visible top face. When the arm hides most of the block,
+//! the fit is held by its prior and reported as coasted; a block hidden for longer than
+//! [`ARM_MAX_COAST_FRAMES`] or never seen is an error. A hidden tip is predicted from the
+//! commanded targets by the tracker's lag model.
+
+use pushbench_sim::render::Rgb8Image;
+use pushbench_sim::spec::{CameraSpec, TaskSpec};
+
+use super::arm_fit::{
+    SEARCH_STAGES, TIP_BOTTOM_MM, TIP_THICKNESS_MM, TipProblem, TopFaceProblem, TopFit, WARM_STAGES,
+};
+use super::arm_segment::ArmSegmentation;
+use super::calibrate::to_body;
+use super::perspective::PerspectiveCamera;
+use super::template::angle_diff;
+use super::{Estimate, Perception, state_of};
+use crate::ControlError;
+
+/// RMS label residual above which a warm-started block fit is not trusted (good fits are
+/// about 0.1–0.25; a fit in the wrong place leaves whole pixels unexplained).
+pub const ARM_RMS_LIMIT: f64 = 0.35;
+/// Share of the top face that must be visible for a fit to count as a measurement; below
+/// it the pose is mostly the prediction and the estimate is reported as coasted.
+pub const ARM_MIN_VISIBLE: f64 = 0.35;
+/// Frames in a row the block may be hidden (coasted) before perception reports a failure.
+pub const ARM_MAX_COAST_FRAMES: usize = 100;
+
+/// The arm camera's per-episode state.
+#[derive(Debug, Clone)]
+pub struct ArmView {
+    /// The camera at the episode's frame size.
+    pub camera: PerspectiveCamera,
+    /// Block top height, mm.
+    pub height_mm: f64,
+    seg: ArmSegmentation,
+    top: Vec<[f64; 2]>,
+    upper: Vec<[f64; 2]>,
+    lower: Vec<[f64; 2]>,
+    /// Block frames coasted in a row.
+    pub coasted_frames: usize,
+}
+
+impl ArmView {
+    /// The view for frames of `width` × `height` px of the spec's camera.
+    pub fn new(
+        camera: &CameraSpec,
+        height_mm: f64,
+        width: usize,
+        height: usize,
+    ) -> Result<ArmView, ControlError> {
+        if !(height_mm.is_finite() && height_mm > 0.0) {
+            return Err(ControlError::Invalid(format!(
+                "block_height must be positive, got {height_mm}"
+            )));
+        }
+        let camera = PerspectiveCamera::from_spec(camera, width, height)?;
+        Ok(ArmView {
+            top: camera.plane_grid(height_mm),
+            upper: camera.plane_grid(TIP_BOTTOM_MM + TIP_THICKNESS_MM),
+            lower: camera.plane_grid(TIP_BOTTOM_MM),
+            camera,
+            height_mm,
+            seg: ArmSegmentation::default(),
+            coasted_frames: 0,
+        })
+    }
+}
+
+/// The best of candidate fits: the lowest residual, ties (within 10 %) to the one nearest
+/// the track.
+fn pick(cands: &[TopFit], prior: Option<[f64; 3]>, radius_px: f64) -> Option<TopFit> {
+    let best = cands
+        .iter()
+        .filter(|f| f.rms.is_finite())
+        .min_by(|a, b| a.rms.total_cmp(&b.rms))?;
+    let Some(prior) = prior else {
+        return Some(*best);
+    };
+    cands
+        .iter()
+        .filter(|f| f.rms.is_finite() && f.rms <= best.rms * 1.1 + 0.005)
+        .min_by(|a, b| {
+            let d = |f: &TopFit| {
+                (f.pose[0] - prior[0]).hypot(f.pose[1] - prior[1])
+                    + angle_diff(f.pose[2], prior[2]).abs() * radius_px
+            };
+            d(a).total_cmp(&d(b))
+        })
+        .copied()
+}
+
+impl Perception {
+    /// One frame of the arm camera (see the module docs).
+    pub(super) fn observe_arm(
+        &mut self,
+        frame: &Rgb8Image,
+        spec: &TaskSpec,
+        camera: &CameraSpec,
+    ) -> Result<Estimate, ControlError> {
+        let height_mm = spec.block_height.ok_or(ControlError::MissingSpec(
+            "block_height (the arm camera's block)",
+        ))?;
+        let template = self
+            .template
+            .clone()
+            .ok_or(ControlError::MissingSpec("the block shape"))?;
+        let mut view = match self.arm.take() {
+            Some(v) if v.camera.width == frame.width && v.camera.height == frame.height => v,
+            Some(v) => {
+                let err = ControlError::Perception(format!(
+                    "frame is {}×{}, the episode started at {}×{}",
+                    frame.width, frame.height, v.camera.width, v.camera.height
+                ));
+                self.arm = Some(v);
+                return Err(err);
+            }
+            None => ArmView::new(camera, height_mm, frame.width, frame.height)?,
+        };
+        let out = self.fit_arm_frame(&mut view, frame, &template);
+        self.arm = Some(view);
+        out
+    }
+
+    fn fit_arm_frame(
+        &mut self,
+        view: &mut ArmView,
+        frame: &Rgb8Image,
+        template: &super::template::ShapeTemplate,
+    ) -> Result<Estimate, ControlError> {
+        view.seg.update(frame)?;
+        self.frames += 1;
+        let tip_problem = TipProblem {
+            seg: &view.seg,
+            camera: &view.camera,
+            upper: &view.upper,
+            lower: &view.lower,
+            radius_px: self.pusher_radius_px,
+        };
+        let tip_pred = self.tracker.predict_pusher();
+        let tip_fit = tip_problem.fit(tip_pred);
+        let agent = tip_fit
+            .map(|t| t.position_px)
+            .or(tip_pred)
+            .ok_or_else(|| ControlError::Perception("no pusher visible".into()))?;
+        let problem = TopFaceProblem {
+            seg: &view.seg,
+            camera: &view.camera,
+            top: &view.top,
+            template,
+            height_mm: view.height_mm,
+        };
+        let pred = self.tracker.predict_block();
+        let good = |f: &TopFit| f.rms < ARM_RMS_LIMIT;
+        let warm = pred.map(|p| problem.refine(p, &WARM_STAGES, Some(p)));
+        let mut searched = false;
+        let fit = match warm {
+            Some(f) if good(&f) => Some(f),
+            other => {
+                searched = true;
+                let mut cands = problem.global_search(3);
+                cands.extend(other);
+                if let Some(b) = self.tracker.block() {
+                    cands.push(problem.refine(b, &SEARCH_STAGES, None));
+                }
+                pick(&cands, self.tracker.block(), template.radius_px).filter(good)
+            }
+        };
+        let (mut pose, rms, coasted) = match (fit, pred) {
+            (Some(f), _) if f.visible >= ARM_MIN_VISIBLE => (f.pose, f.rms, false),
+            (Some(f), Some(_)) => (f.pose, f.rms, true),
+            (None, Some(p)) => (p, f64::INFINITY, true),
+            (Some(_), None) | (None, None) => {
+                return Err(ControlError::Perception(
+                    "no block visible on the arm camera".into(),
+                ));
+            }
+        };
+        if coasted {
+            view.coasted_frames += 1;
+            if view.coasted_frames > ARM_MAX_COAST_FRAMES {
+                return Err(ControlError::Perception(format!(
+                    "the block has been hidden for {} frames",
+                    view.coasted_frames
+                )));
+            }
+        } else {
+            view.coasted_frames = 0;
+        }
+        if let Some(prev) = self.tracker.block() {
+            pose[2] = prev[2] + angle_diff(pose[2], prev[2]);
+        }
+        let gap = template.sd(to_body(pose, agent)) - self.pusher_radius_px;
+        self.tracker.update(agent, pose, gap < 3.0);
+        Ok(Estimate {
+            state: state_of(agent, pose),
+            block_pose: pose,
+            block_rms: rms,
+            searched,
+            coasted,
+            pusher: None,
+        })
+    }
+}
