@@ -17,10 +17,10 @@
 //! not constrain (an arm over half the block), so occluded frames degrade to the prediction
 //! instead of drifting.
 
+use pushbench_planar::constants::WALL_LINES_PX;
 use pushbench_sim::geometry::Point;
 
 use super::arm_segment::{ArmSegmentation, PixelClass};
-use super::calibrate::to_body;
 use super::fit::solve3;
 use super::palette::ramp;
 use super::perspective::PerspectiveCamera;
@@ -42,6 +42,29 @@ fn top_label(c: PixelClass) -> Option<f64> {
         PixelClass::Other => None,
     }
 }
+
+/// A pixel's label for the block's silhouette (top or side face): 1 shown, 0 not shown,
+/// `None` unknown (the tip stops the ray part way; the arm may hide anything).
+#[inline]
+fn silhouette_label(c: PixelClass) -> Option<f64> {
+    match c {
+        PixelClass::BlockTop | PixelClass::BlockSide => Some(1.0),
+        PixelClass::Arena | PixelClass::Goal => Some(0.0),
+        PixelClass::Tip | PixelClass::Other => None,
+    }
+}
+
+/// Whether arena point `p` is beyond a wall's centre line (px): the block never is (the
+/// rails hold it), whatever the pixel shows there.
+#[inline]
+fn beyond_walls(p: Point) -> [bool; 4] {
+    let [lo, hi] = WALL_LINES_PX;
+    [p[0] < lo, p[0] > hi, p[1] < lo, p[1] > hi]
+}
+
+/// Points along a pixel's ray from the top plane to the table at which the silhouette
+/// (the prism seen from the camera) is tested.
+pub const SILHOUETTE_SAMPLES: usize = 6;
 
 /// A pixel's label for the tip: 1 shown, 0 not shown, `None` unknown (the block or the arm
 /// may hide it).
@@ -76,6 +99,8 @@ pub struct TopFaceProblem<'a> {
     pub camera: &'a PerspectiveCamera,
     /// Each pixel's ray on the top-face plane, arena px (row-major).
     pub top: &'a [Point],
+    /// Each pixel's ray on the table plane, arena px (row-major).
+    pub floor: &'a [Point],
     /// The block's shape.
     pub template: &'a ShapeTemplate,
     /// Height of the top face, mm.
@@ -90,7 +115,53 @@ impl TopFaceProblem<'_> {
             .clamp(1.0, 50.0)
     }
 
-    /// Labelled pixels whose top-plane point lies within `band` px of the outline at `pose`.
+    /// The signed distances that decide pixel `i` at `pose` (body frame by `sc`): the top-plane
+    /// point's, and the smallest along the ray down to the table (the silhouette), with the
+    /// body point each was taken at.
+    #[inline]
+    fn distances(&self, i: usize, pose: [f64; 3], sc: (f64, f64)) -> ((f64, Point), (f64, Point)) {
+        let (s, c) = sc;
+        let body = |q: Point| {
+            let d = [q[0] - pose[0], q[1] - pose[1]];
+            [c * d[0] + s * d[1], -s * d[0] + c * d[1]]
+        };
+        let (a, b) = (self.top[i], self.floor[i]);
+        let bt = body(a);
+        let top = (self.template.sd(bt), bt);
+        let mut sil = top;
+        for k in 1..SILHOUETTE_SAMPLES {
+            let t = k as f64 / (SILHOUETTE_SAMPLES - 1) as f64;
+            let bk = body([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]);
+            let d = self.template.sd(bk);
+            if d < sil.0 {
+                sil = (d, bk);
+            }
+        }
+        (top, sil)
+    }
+
+    /// Pixel `i`'s labels (top face, silhouette): from its class, and 0 where the ray meets
+    /// the plane (top) or runs wholly (silhouette) beyond a wall, where no block can be (so
+    /// the fit cannot slide the block into the rails' and the table's unexplained pixels).
+    #[inline]
+    fn labels(&self, i: usize) -> (Option<f64>, Option<f64>) {
+        let class = self.seg.class[i];
+        let (a, b) = (beyond_walls(self.top[i]), beyond_walls(self.floor[i]));
+        let top = if a.iter().any(|&x| x) {
+            Some(0.0)
+        } else {
+            top_label(class)
+        };
+        let sil = if (0..4).any(|k| a[k] && b[k]) {
+            Some(0.0)
+        } else {
+            silhouette_label(class)
+        };
+        (top, sil)
+    }
+
+    /// Labelled pixels within `band` px of the outline at `pose` (top plane or silhouette),
+    /// and the counts of silhouette pixels at the pose and of those with a known label.
     fn pixel_set(&self, pose: [f64; 3], band: f64, out: &mut Vec<u32>) -> (usize, usize) {
         out.clear();
         let r = self.template.radius_px + band;
@@ -98,26 +169,29 @@ impl TopFaceProblem<'_> {
         let Some((c0, r0, c1, r1)) = self.camera.pixel_box(
             [pose[0] - r, pose[1] - r],
             [pose[0] + r, pose[1] + r],
-            self.height_mm,
+            0.0,
             self.height_mm,
         ) else {
             return (0, 0);
         };
+        let sc = pose[2].sin_cos();
         let w = self.seg.width;
         for row in r0..=r1 {
             for col in c0..=c1 {
                 let i = row * w + col;
-                let q = self.top[i];
-                if !q[0].is_finite() {
+                if !(self.top[i][0].is_finite() && self.floor[i][0].is_finite()) {
                     continue;
                 }
-                let sd = self.template.sd(to_body(pose, q));
-                let label = top_label(self.seg.class[i]);
-                if sd < 0.0 {
-                    inside += 1;
-                    inside_known += usize::from(label.is_some());
+                let (tl, sl) = self.labels(i);
+                if tl.is_none() && sl.is_none() {
+                    continue;
                 }
-                if label.is_some() && sd.abs() <= band {
+                let ((st, _), (ss, _)) = self.distances(i, pose, sc);
+                if ss < 0.0 {
+                    inside += 1;
+                    inside_known += usize::from(sl.is_some());
+                }
+                if (tl.is_some() && st.abs() <= band) || (sl.is_some() && ss.abs() <= band) {
                     out.push(i as u32);
                 }
             }
@@ -140,27 +214,30 @@ impl TopFaceProblem<'_> {
         let mut g = [0.0; 3];
         for &i in pixels {
             let i = i as usize;
-            let q = self.top[i];
-            let d = [q[0] - pose[0], q[1] - pose[1]];
-            let b = [c * d[0] + s * d[1], -s * d[0] + c * d[1]];
-            let ts = self.template.sample(b);
-            let (p, dp) = ramp(-ts.sd_px, h);
-            let label = top_label(self.seg.class[i]).unwrap_or(0.0);
-            let r = p - label;
-            cost += r * r;
-            sse += r * r;
-            let gs = ts.grad_sd;
-            // d(sd)/d(pose): position −R(θ)g, angle g·(b_y, −b_x); d(p) = −dp·d(sd).
-            let dsd = [
-                -(c * gs[0] - s * gs[1]),
-                -(s * gs[0] + c * gs[1]),
-                gs[0] * b[1] - gs[1] * b[0],
-            ];
-            let j = dsd.map(|v| -dp * v);
-            for a in 0..3 {
-                g[a] += j[a] * r;
-                for bb in 0..3 {
-                    hm[a][bb] += j[a] * j[bb];
+            let (tl, sl) = self.labels(i);
+            let ((st, bt), (ss, bs)) = self.distances(i, pose, (s, c));
+            for (label, sd, b) in [(tl, st, bt), (sl, ss, bs)] {
+                let Some(label) = label else { continue };
+                let (p, dp) = ramp(-sd, h);
+                let r = p - label;
+                cost += r * r;
+                sse += r * r;
+                if dp == 0.0 {
+                    continue;
+                }
+                let gs = self.template.sample(b).grad_sd;
+                // d(sd)/d(pose): position −R(θ)g, angle g·(b_y, −b_x); d(p) = −dp·d(sd).
+                let dsd = [
+                    -(c * gs[0] - s * gs[1]),
+                    -(s * gs[0] + c * gs[1]),
+                    gs[0] * b[1] - gs[1] * b[0],
+                ];
+                let j = dsd.map(|v| -dp * v);
+                for a in 0..3 {
+                    g[a] += j[a] * r;
+                    for bb in 0..3 {
+                        hm[a][bb] += j[a] * j[bb];
+                    }
                 }
             }
         }
@@ -226,7 +303,7 @@ impl TopFaceProblem<'_> {
                     }
                 }
                 fit.pose = pose;
-                fit.rms = (sse / pixels.len() as f64).sqrt();
+                fit.rms = (sse / (2 * pixels.len()) as f64).sqrt();
                 fit.pixels = pixels.len();
                 let moved = (pose[0] - start[0]).hypot(pose[1] - start[1])
                     + (pose[2] - start[2]).abs() * self.template.radius_px;

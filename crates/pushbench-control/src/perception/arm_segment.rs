@@ -121,7 +121,7 @@ impl ArmSegmentation {
         self.class.reserve(n);
         for p in frame.data.chunks_exact(3) {
             let c = unit([p[0], p[1], p[2]]);
-            let class = if c.iter().all(|&v| (v - white).abs() <= 1.0) {
+            let class = if c.iter().all(|&v| (v - white).abs() < 0.5) {
                 PixelClass::Arena
             } else if (0..3).all(|i| (c[i] - goal[i]).abs() <= HUE_TOLERANCE) {
                 PixelClass::Goal

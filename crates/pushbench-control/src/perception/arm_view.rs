@@ -41,6 +41,7 @@ pub struct ArmView {
     pub height_mm: f64,
     seg: ArmSegmentation,
     top: Vec<[f64; 2]>,
+    floor: Vec<[f64; 2]>,
     upper: Vec<[f64; 2]>,
     lower: Vec<[f64; 2]>,
     /// Block frames coasted in a row.
@@ -63,6 +64,7 @@ impl ArmView {
         let camera = PerspectiveCamera::from_spec(camera, width, height)?;
         Ok(ArmView {
             top: camera.plane_grid(height_mm),
+            floor: camera.plane_grid(0.0),
             upper: camera.plane_grid(TIP_BOTTOM_MM + TIP_THICKNESS_MM),
             lower: camera.plane_grid(TIP_BOTTOM_MM),
             camera,
@@ -153,6 +155,7 @@ impl Perception {
             seg: &view.seg,
             camera: &view.camera,
             top: &view.top,
+            floor: &view.floor,
             template,
             height_mm: view.height_mm,
         };
