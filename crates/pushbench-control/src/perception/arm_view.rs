@@ -29,6 +29,8 @@ pub const ARM_RMS_LIMIT: f64 = 0.35;
 /// Share of the top face that must be visible for a fit to count as a measurement; below
 /// it the pose is mostly the prediction and the estimate is reported as coasted.
 pub const ARM_MIN_VISIBLE: f64 = 0.35;
+/// Weight of the tip fit against the prediction from the commanded targets.
+pub const TIP_GAIN: f64 = 0.5;
 /// Frames in a row the block may be hidden (coasted) before perception reports a failure.
 pub const ARM_MAX_COAST_FRAMES: usize = 100;
 
@@ -147,10 +149,21 @@ impl Perception {
         };
         let tip_pred = self.tracker.predict_pusher();
         let tip_fit = tip_problem.fit(tip_pred);
-        let agent = tip_fit
-            .map(|t| t.position_px)
-            .or(tip_pred)
-            .ok_or_else(|| ControlError::Perception("no pusher visible".into()))?;
+        // The tip never leaves the arena's square by more than its radius (targets are
+        // inside it): a prediction that runs off it is clamped back.
+        let reach = [-self.pusher_radius_px, 512.0 + self.pusher_radius_px];
+        // A 96-px frame shows the tip in 2–6 pixels: the fit is blended with the prediction
+        // from the commanded targets (smooth, but it drifts alone).
+        let agent = match (tip_fit.map(|t| t.position_px), tip_pred) {
+            (Some(f), Some(p)) => [
+                p[0] + TIP_GAIN * (f[0] - p[0]),
+                p[1] + TIP_GAIN * (f[1] - p[1]),
+            ],
+            (Some(f), None) => f,
+            (None, Some(p)) => p,
+            (None, None) => return Err(ControlError::Perception("no pusher visible".into())),
+        };
+        let mut agent = agent.map(|v| v.clamp(reach[0], reach[1]));
         let problem = TopFaceProblem {
             seg: &view.seg,
             camera: &view.camera,
@@ -199,7 +212,18 @@ impl Perception {
         if let Some(prev) = self.tracker.block() {
             pose[2] = prev[2] + angle_diff(pose[2], prev[2]);
         }
-        let gap = template.sd(to_body(pose, agent)) - self.pusher_radius_px;
+        // The tip cannot be inside the block: an estimate that is (noise) is moved out along
+        // the outline's normal to touching.
+        let ts = template.sample(to_body(pose, agent));
+        let mut gap = ts.sd_px - self.pusher_radius_px;
+        let gn = ts.grad_sd[0].hypot(ts.grad_sd[1]);
+        if gap < 0.0 && gn > 1e-6 {
+            let (s, c) = pose[2].sin_cos();
+            let g = [ts.grad_sd[0] / gn, ts.grad_sd[1] / gn];
+            let gw = [c * g[0] - s * g[1], s * g[0] + c * g[1]];
+            agent = [agent[0] - gap * gw[0], agent[1] - gap * gw[1]];
+            gap = 0.0;
+        }
         self.tracker.update(agent, pose, gap < 3.0);
         Ok(Estimate {
             state: state_of(agent, pose),

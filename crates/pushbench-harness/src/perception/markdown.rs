@@ -13,12 +13,20 @@ impl AccuracyReport {
                 self.embodiment.name()
             ));
         }
-        s += &format!(
-            "Perception accuracy at {0}×{0} ({1} visibility); errors in arena px (1 px at {0} = {2:.2} arena px) and degrees.\n\n",
-            self.size_px,
-            self.visibility.name(),
-            512.0 / self.size_px as f64
-        );
+        if self.embodiment == Embodiment::Planar {
+            s += &format!(
+                "Perception accuracy at {0}×{0} ({1} visibility); errors in arena px (1 px at {0} = {2:.2} arena px) and degrees.\n\n",
+                self.size_px,
+                self.visibility.name(),
+                512.0 / self.size_px as f64
+            );
+        } else {
+            s += &format!(
+                "Perception accuracy at {0}×{0} ({1} visibility); errors in arena px (= mm on the table) and degrees.\n\n",
+                self.size_px,
+                self.visibility.name(),
+            );
+        }
         s.push_str("| shape | sym | frames | contact | median px | p99 px | max px | median ° | p99 ° | max ° | contact median px | contact p99 px | contact median ° | contact p99 ° | pusher median px | pusher p99 px | searches | failures |\n");
         s.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
         for r in &self.rows {
