@@ -102,7 +102,12 @@ impl Controller for VisionController {
         if self.spec.is_none() {
             return Err(ControlError::NotReset);
         }
-        let est = self.perception.observe(frame)?;
+        let est = match self.perception.observe(frame) {
+            Ok(e) => e,
+            // The arm camera at reset: the arm may stand over the block; move the tip aside
+            // until the block shows (planar frames never ask for this).
+            Err(e) => return self.perception.reveal_target().ok_or(e),
+        };
         if !self.inner_ready {
             let spec = self.inner_spec()?.ok_or(ControlError::MissingSpec(
                 "a shape (recovery from the first frame failed)",

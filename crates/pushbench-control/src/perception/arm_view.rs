@@ -26,6 +26,8 @@ use crate::ControlError;
 /// RMS label residual above which a warm-started block fit is not trusted (good fits are
 /// about 0.1–0.25; a fit in the wrong place leaves whole pixels unexplained).
 pub const ARM_RMS_LIMIT: f64 = 0.35;
+/// RMS label residual a first-frame fit (no track) may have and still start the track.
+pub const ARM_FIRST_RMS_LIMIT: f64 = 0.6;
 /// Share of the top face that must be visible for a fit to count as a measurement; below
 /// it the pose is mostly the prediction and the estimate is reported as coasted.
 pub const ARM_MIN_VISIBLE: f64 = 0.35;
@@ -48,6 +50,9 @@ pub struct ArmView {
     lower: Vec<[f64; 2]>,
     /// Block frames coasted in a row.
     pub coasted_frames: usize,
+    /// Where the tip was seen on the last frame that showed no block before any did (the arm
+    /// standing over the block at reset), and how many such frames there were.
+    hidden_start: Option<([f64; 2], usize)>,
 }
 
 impl ArmView {
@@ -73,6 +78,7 @@ impl ArmView {
             height_mm,
             seg: ArmSegmentation::default(),
             coasted_frames: 0,
+            hidden_start: None,
         })
     }
 }
@@ -100,7 +106,35 @@ fn pick(cands: &[TopFit], prior: Option<[f64; 3]>, radius_px: f64) -> Option<Top
         .copied()
 }
 
+/// Frames at the start of an episode the tip may move aside to uncover a block the arm hides
+/// before perception gives up.
+pub const REVEAL_FRAMES: usize = 30;
+/// How far the tip moves aside (along x, toward the arena's centre line) to uncover the
+/// block, px.
+pub const REVEAL_STEP_PX: f64 = 100.0;
+
 impl Perception {
+    /// When the arm hid the block on every frame so far (no track yet): a target that moves
+    /// the tip sideways, so the arm above it uncovers what lies behind (the arm reaches in
+    /// from the far side, over the area behind the tip). `None` otherwise, or after
+    /// [`REVEAL_FRAMES`] such frames.
+    pub fn reveal_target(&self) -> Option<[f64; 2]> {
+        let view = self.arm.as_ref()?;
+        if self.tracker.block().is_some() {
+            return None;
+        }
+        let (tip, n) = view.hidden_start?;
+        if n > REVEAL_FRAMES {
+            return None;
+        }
+        let dx = if tip[0] < 256.0 {
+            REVEAL_STEP_PX
+        } else {
+            -REVEAL_STEP_PX
+        };
+        Some([(tip[0] + dx).clamp(0.0, 512.0), tip[1].clamp(0.0, 512.0)])
+    }
+
     /// One frame of the arm camera (see the module docs).
     pub(super) fn observe_arm(
         &mut self,
@@ -185,14 +219,24 @@ impl Perception {
                 if let Some(b) = self.tracker.block() {
                     cands.push(problem.refine(b, &SEARCH_STAGES, None));
                 }
-                pick(&cands, self.tracker.block(), template.radius_px).filter(good)
+                let best = pick(&cands, self.tracker.block(), template.radius_px);
+                // With no track yet (the first frame: the arm may stand over the block at
+                // reset), the best explanation of what is visible starts it; later frames
+                // refine it, and its low visibility marks it coasted below.
+                if pred.is_none() {
+                    best.filter(|f| f.rms < ARM_FIRST_RMS_LIMIT)
+                } else {
+                    best.filter(good)
+                }
             }
         };
         let (mut pose, rms, coasted) = match (fit, pred) {
             (Some(f), _) if f.visible >= ARM_MIN_VISIBLE => (f.pose, f.rms, false),
-            (Some(f), Some(_)) => (f.pose, f.rms, true),
+            (Some(f), _) => (f.pose, f.rms, true),
             (None, Some(p)) => (p, f64::INFINITY, true),
-            (Some(_), None) | (None, None) => {
+            (None, None) => {
+                let n = view.hidden_start.map_or(0, |h| h.1) + 1;
+                view.hidden_start = Some((agent, n));
                 return Err(ControlError::Perception(
                     "no block visible on the arm camera".into(),
                 ));
