@@ -491,14 +491,12 @@ impl TipProblem<'_> {
                 .clamp(1.0, 50.0);
             let h = stage * pitch;
             let reach = self.radius_px + h + 2.0 * pitch;
-            let Some((c0, r0, c1, r1)) = self.camera.pixel_box(
+            let (c0, r0, c1, r1) = self.camera.pixel_box(
                 [c[0] - reach, c[1] - reach],
                 [c[0] + reach, c[1] + reach],
                 TIP_BOTTOM_MM,
                 TIP_BOTTOM_MM + TIP_THICKNESS_MM,
-            ) else {
-                return None;
-            };
+            )?;
             let w = self.seg.width;
             let set: Vec<(usize, f64)> = (r0..=r1)
                 .flat_map(|row| (c0..=c1).map(move |col| row * w + col))
