@@ -79,7 +79,7 @@ const fn row(
 }
 
 /// The README's results table, row by row, with the command behind each.
-const ROWS: [Row; 22] = [
+const ROWS: [Row; 23] = [
     row(
         "Push-T, state",
         "`contact`",
@@ -211,6 +211,14 @@ const ROWS: [Row; 22] = [
         "`contact`",
         None,
         Pushbench("eval --embodiment ur5e --controller contact"),
+    ),
+    row(
+        "Franka Panda, Push-Alphabet, vision 96×96 (the arm's camera), randomized goals",
+        "`mpc`",
+        Some(["89.8%", "668.1", "5.78", "83.4%"]),
+        Pushbench(
+            "eval --embodiment franka --task alphabet --controller mpc --obs vision --random-goal",
+        ),
     ),
 ];
 
