@@ -79,7 +79,7 @@ const fn row(
 }
 
 /// The README's results table, row by row, with the command behind each.
-const ROWS: [Row; 23] = [
+const ROWS: [Row; 24] = [
     row(
         "Push-T, state",
         "`contact`",
@@ -218,6 +218,14 @@ const ROWS: [Row; 23] = [
         Some(["89.8%", "668.1", "5.78", "83.4%"]),
         Pushbench(
             "eval --embodiment franka --task alphabet --controller mpc --obs vision --random-goal",
+        ),
+    ),
+    row(
+        "UR5e, Push-Alphabet, vision 96×96 (the arm's camera), randomized goals",
+        "`mpc`",
+        Some(["98.5%", "545.8", "5.06", "90.0%"]),
+        Pushbench(
+            "eval --embodiment ur5e --task alphabet --controller mpc --obs vision --random-goal",
         ),
     ),
 ];
