@@ -79,7 +79,7 @@ const fn row(
 }
 
 /// The README's results table, row by row, with the command behind each.
-const ROWS: [Row; 24] = [
+const ROWS: [Row; 25] = [
     row(
         "Push-T, state",
         "`contact`",
@@ -227,6 +227,12 @@ const ROWS: [Row; 24] = [
         Pushbench(
             "eval --embodiment ur5e --task alphabet --controller mpc --obs vision --random-goal",
         ),
+    ),
+    row(
+        "Franka Panda, Push-T, vision 96×96 (the arm's camera)",
+        "`contact`",
+        None,
+        Pushbench("eval --embodiment franka --controller contact --obs vision"),
     ),
 ];
 
