@@ -79,7 +79,7 @@ const fn row(
 }
 
 /// The README's results table, row by row, with the command behind each.
-const ROWS: [Row; 25] = [
+const ROWS: [Row; 26] = [
     row(
         "Push-T, state",
         "`contact`",
@@ -233,6 +233,12 @@ const ROWS: [Row; 25] = [
         "`contact`",
         None,
         Pushbench("eval --embodiment franka --controller contact --obs vision"),
+    ),
+    row(
+        "UR5e, Push-T, vision 96×96 (the arm's camera)",
+        "`contact`",
+        None,
+        Pushbench("eval --embodiment ur5e --controller contact --obs vision"),
     ),
 ];
 
