@@ -79,7 +79,7 @@ const fn row(
 }
 
 /// The README's results table, row by row, with the command behind each.
-const ROWS: [Row; 26] = [
+const ROWS: [Row; 27] = [
     row(
         "Push-T, state",
         "`contact`",
@@ -239,6 +239,12 @@ const ROWS: [Row; 26] = [
         "`contact`",
         None,
         Pushbench("eval --embodiment ur5e --controller contact --obs vision"),
+    ),
+    row(
+        "Franka Panda, Push-Alphabet, vision 96×96 (the arm's camera)",
+        "`mpc`",
+        None,
+        Pushbench("eval --embodiment franka --task alphabet --controller mpc --obs vision"),
     ),
 ];
 
