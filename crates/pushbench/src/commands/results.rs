@@ -79,7 +79,7 @@ const fn row(
 }
 
 /// The README's results table, row by row, with the command behind each.
-const ROWS: [Row; 27] = [
+const ROWS: [Row; 28] = [
     row(
         "Push-T, state",
         "`contact`",
@@ -245,6 +245,12 @@ const ROWS: [Row; 27] = [
         "`mpc`",
         None,
         Pushbench("eval --embodiment franka --task alphabet --controller mpc --obs vision"),
+    ),
+    row(
+        "UR5e, Push-Alphabet, vision 96×96 (the arm's camera)",
+        "`mpc`",
+        None,
+        Pushbench("eval --embodiment ur5e --task alphabet --controller mpc --obs vision"),
     ),
 ];
 
