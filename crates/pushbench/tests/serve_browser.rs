@@ -522,6 +522,23 @@ async fn play_record_watch_and_browse_in_a_real_browser() {
         "the grab of the Franka's tip",
     )
     .await;
+    // Planar point under a screen point (CSS px): the inverse of `on_table`, solved by
+    // Cramer's rule on the homography's 2 × 2 system in (x, y).
+    let off_table = |s: [f64; 2]| {
+        let u = (s[0] - rect[0]) / rect[2] * view_px;
+        let v = (s[1] - rect[1]) / rect[3] * view_px;
+        let a = [h[0][0] - u * h[2][0], h[0][1] - u * h[2][1]];
+        let b = [h[1][0] - v * h[2][0], h[1][1] - v * h[2][1]];
+        let c = [u * h[2][2] - h[0][2], v * h[2][2] - h[1][2]];
+        let det = a[0] * b[1] - a[1] * b[0];
+        [
+            (c[0] * b[1] - a[1] * c[1]) / det,
+            (a[0] * c[1] - c[0] * b[0]) / det,
+        ]
+    };
+    // The browser delivers the pointer at whole CSS pixels, so the point aimed at is the one
+    // under the pixel the last pointer event carried; the page records it here.
+    js(&page, "(() => { window.__pbPointer = null; document.getElementById('arena').addEventListener('pointermove', (e) => { window.__pbPointer = [e.clientX, e.clientY]; }); return true; })()").await;
     // Pointer moves along a short path; the server's target is the planar point aimed at.
     for k in 1..=30 {
         let aim = [tip[0] + 2.0 * k as f64, tip[1] - 1.5 * k as f64];
@@ -530,9 +547,13 @@ async fn play_record_watch_and_browse_in_a_real_browser() {
         tokio::time::sleep(Duration::from_millis(60)).await;
         if k == 30 {
             let t: [f64; 2] = serde_json::from_value(t).unwrap();
+            let at: [f64; 2] =
+                serde_json::from_value(wait_for(&page, "window.__pbPointer", "the pointer").await)
+                    .unwrap();
+            let delivered = off_table(at);
             assert!(
-                (t[0] - aim[0]).hypot(t[1] - aim[1]) < 2.0,
-                "{t:?} vs {aim:?}"
+                (t[0] - delivered[0]).hypot(t[1] - delivered[1]) < 0.01,
+                "target {t:?} vs the delivered pointer's table point {delivered:?} (aimed {aim:?})"
             );
         }
     }
