@@ -12,15 +12,19 @@
 //! (`pushbench serve`'s Play and Watch) call too: [`observe`] (what a controller sees),
 //! [`guarded`] (a controller call whose errors and panics become failures), [`step_world`]
 //! (one step, a refused action a failure) and [`judge`] (the ending rules). So there is one
-//! definition of when and why an episode ends.
+//! definition of when and why an episode ends. A perturbed world's latency and observation
+//! noise sit in the [`Channel`] between controller and world ([`observe_through`],
+//! [`step_through`]); the world, its hooks and the recorded outcome stay the truth.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::Instant;
 
 use pushbench_control::{Action, ControlError, Controller, ObsKind, Observation};
 use pushbench_sim::env::{EnvConfig, Task};
+use pushbench_sim::perturb::{Perturbation, WorldChoice};
 use pushbench_sim::spec::Visibility;
 
+use crate::channel::Channel;
 use crate::error::HarnessError;
 use crate::world::{Embodiment, World, WorldInfo, WorldStep};
 
@@ -209,6 +213,8 @@ pub struct EpisodeResult {
     pub final_state: [f64; 5],
     /// The goal pose `[x px, y px, θ rad]`.
     pub goal: [f64; 3],
+    /// The perturbed world the episode ran in (None: gym_pusht's).
+    pub perturbation: Option<Perturbation>,
 }
 
 /// How the world got to a [`Moment`]: the action taken and what its step returned.
@@ -260,12 +266,30 @@ pub fn run_episode(
     controller: &mut dyn Controller,
     key: EpisodeKey,
     opts: &EpisodeOptions,
+    hook: Option<&mut dyn StepHook>,
+) -> Result<EpisodeResult, HarnessError> {
+    run_episode_in(controller, key, opts, &WorldChoice::nominal(), hook)
+}
+
+/// [`run_episode`] in the world `choice` picks for the episode's seed: gym_pusht's, or a
+/// perturbed one (its physics in the world, its latency and noise in the [`Channel`]
+/// between the controller and the world; planar embodiment only).
+pub fn run_episode_in(
+    controller: &mut dyn Controller,
+    key: EpisodeKey,
+    opts: &EpisodeOptions,
+    choice: &WorldChoice,
     mut hook: Option<&mut dyn StepHook>,
 ) -> Result<EpisodeResult, HarnessError> {
     let start = Instant::now();
+    let perturbation = choice.perturbation(key.seed);
     let mut env = World::new(opts.embodiment, env_config(&key, opts))?;
+    env.set_perturbation(perturbation)?;
     let (first_obs, info) = env.reset(key.seed)?;
     let spec = env.spec(opts.visibility)?;
+    let mut channel = perturbation.map_or_else(Channel::ideal, |p| {
+        Channel::of(&p, key.seed, info.pos_agent)
+    });
     let mut result = EpisodeResult {
         key,
         success: false,
@@ -279,6 +303,7 @@ pub fn run_episode(
         act_cpu_ms: Vec::new(),
         final_state: first_obs,
         goal: env.goal(),
+        perturbation,
     };
     if let Some(h) = hook.as_deref_mut() {
         let moment = Moment {
@@ -290,7 +315,7 @@ pub fn run_episode(
     }
     result.failure = match guarded(|| controller.reset(&spec)) {
         Err(f) => Some(f),
-        Ok(()) => drive(controller, &mut env, opts, &mut result, hook),
+        Ok(()) => drive(controller, &mut env, &mut channel, opts, &mut result, hook),
     };
     result.success = result.failure.is_none();
     result.final_coverage = env.coverage();
@@ -319,6 +344,7 @@ fn thread_cpu_ms() -> f64 {
 fn drive(
     controller: &mut dyn Controller,
     env: &mut World,
+    channel: &mut Channel,
     opts: &EpisodeOptions,
     result: &mut EpisodeResult,
     mut hook: Option<&mut dyn StepHook>,
@@ -327,7 +353,7 @@ fn drive(
     result.act_ms.reserve(limit.min(10_000) as usize);
     result.act_cpu_ms.reserve(limit.min(10_000) as usize);
     loop {
-        let obs = observe(env, opts.obs, opts.camera_size_px);
+        let obs = observe_through(env, channel, opts.obs, opts.camera_size_px);
         let t = Instant::now();
         let cpu = thread_cpu_ms();
         let action = guarded(|| controller.act(&obs));
@@ -337,7 +363,7 @@ fn drive(
             Ok(a) => a,
             Err(f) => return Some(f),
         };
-        let step = match step_world(env, action) {
+        let step = match step_through(env, channel, action) {
             Ok(s) => s,
             Err(f) => return Some(f),
         };
@@ -367,6 +393,35 @@ pub fn observe(world: &mut World, kind: ObsKind, camera_size_px: usize) -> Obser
         ObsKind::State => Observation::State(world.obs()),
         ObsKind::Vision => Observation::Pixels(world.observation_frame(camera_size_px)),
     }
+}
+
+/// [`observe`] through `channel`: a state observation with the channel's noise (vision
+/// frames pass unchanged).
+pub fn observe_through(
+    world: &mut World,
+    channel: &mut Channel,
+    kind: ObsKind,
+    camera_size_px: usize,
+) -> Observation {
+    match observe(world, kind, camera_size_px) {
+        Observation::State(s) => Observation::State(channel.state(s)),
+        other => other,
+    }
+}
+
+/// [`step_world`] through `channel`: the controller's `action` is checked at once (a refused
+/// one fails the episode when it is sent), and the world steps toward the action that
+/// arrives now (the one sent the channel's latency ago).
+pub fn step_through(
+    world: &mut World,
+    channel: &mut Channel,
+    action: Action,
+) -> Result<WorldStep, Failure> {
+    if channel.latency_steps() > 0 {
+        pushbench_sim::env::validate_action(action)
+            .map_err(|e| Failure::InvalidAction(e.to_string()))?;
+    }
+    step_world(world, channel.send(action))
 }
 
 /// One step of `world` toward `action` (px); an action the world refuses (non-finite or
@@ -451,6 +506,113 @@ mod tests {
             assert_eq!(env.obs(), moment.obs);
             self.0.push((env.steps(), moment.transition, moment.obs));
         }
+    }
+
+    /// The observations a controller was shown, and the state the world was in (hook).
+    struct Seen(Vec<[f64; 5]>, Vec<Action>);
+
+    impl Controller for Seen {
+        fn reset(&mut self, _spec: &TaskSpec) -> Result<(), ControlError> {
+            Ok(())
+        }
+        fn act(&mut self, obs: &Observation) -> Result<Action, ControlError> {
+            if let Observation::State(s) = obs {
+                self.0.push(*s);
+            }
+            Ok(self
+                .1
+                .get(self.0.len() - 1)
+                .copied()
+                .unwrap_or([100.0, 100.0]))
+        }
+    }
+
+    fn world_with(text: &str) -> WorldChoice {
+        WorldChoice {
+            kind: pushbench_sim::perturb::WorldKind::Nominal,
+            overrides: pushbench_sim::perturb::Overrides::parse(text).unwrap(),
+        }
+    }
+
+    /// The world's states (hook) of an episode sending `actions`.
+    fn states(choice: &WorldChoice, actions: &[Action]) -> (Vec<[f64; 5]>, Seen) {
+        let opts = EpisodeOptions {
+            max_steps: Some(actions.len() as u32),
+            ..EpisodeOptions::state()
+        };
+        let mut c = Seen(Vec::new(), actions.to_vec());
+        let mut log = Log::default();
+        run_episode_in(&mut c, key(), &opts, choice, Some(&mut log)).unwrap();
+        (log.0.iter().map(|m| m.2).collect(), c)
+    }
+
+    #[test]
+    fn latency_delays_the_applied_action_by_exactly_k_steps() {
+        // Push-T seed 0 starts the pusher at (264, 299)... whatever it is: the world gets
+        // that hold target until the first action arrives.
+        let mut env = World::new(Embodiment::Planar, env_config(&key(), &opts())).unwrap();
+        let hold = env.reset(0).unwrap().1.pos_agent;
+        let sent: Vec<Action> = (0..10)
+            .map(|i| [200.0 + 12.0 * f64::from(i), 150.0 + 20.0 * f64::from(i)])
+            .collect();
+        let (direct, _) = states(&WorldChoice::nominal(), &sent);
+        for k in 1..=2 {
+            let (delayed, seen) = states(&world_with(&format!("latency_steps={k}")), &sent);
+            let mut shifted = vec![hold; k];
+            shifted.extend_from_slice(&sent[..sent.len() - k]);
+            let (want, _) = states(&WorldChoice::nominal(), &shifted);
+            assert_eq!(delayed, want, "latency {k}");
+            assert_ne!(delayed, direct);
+            // The controller saw the world's true states (no noise axis set).
+            assert_eq!(seen.0[..], delayed[..sent.len()]);
+        }
+    }
+
+    #[test]
+    fn the_controller_sees_noisy_states_while_the_world_stays_true() {
+        let sent = vec![[300.0, 300.0]; 30];
+        let (truth, _) = states(&WorldChoice::nominal(), &sent);
+        let (world, seen) = states(&world_with("obs_noise_px=1,obs_noise_deg=0.5"), &sent);
+        assert_eq!(world, truth, "noise changed the world");
+        let mut max_px: f64 = 0.0;
+        for (s, t) in seen.0.iter().zip(&truth) {
+            assert_ne!(s, t);
+            for k in 0..4 {
+                max_px = max_px.max((s[k] - t[k]).abs());
+            }
+            let d = (s[4] - t[4] + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                - std::f64::consts::PI;
+            assert!(d.abs() < 6.0 * 0.5_f64.to_radians(), "{d}");
+        }
+        assert!(max_px > 0.5 && max_px < 6.0, "{max_px}");
+        // Deterministic: the same episode sees the same noise.
+        let (_, again) = states(&world_with("obs_noise_px=1,obs_noise_deg=0.5"), &sent);
+        assert_eq!(again.0, seen.0);
+    }
+
+    #[test]
+    fn a_perturbed_episode_records_its_world_and_states_it_under_full() {
+        let choice = WorldChoice {
+            kind: pushbench_sim::perturb::WorldKind::Perturbed,
+            overrides: Default::default(),
+        };
+        let mut c = Scripted(vec![Ok([100.0, 100.0]); 3], false);
+        let r = run_episode_in(&mut c, key(), &opts(), &choice, None).unwrap();
+        assert_eq!(
+            r.perturbation,
+            Some(pushbench_sim::perturb::Perturbation::draw(0))
+        );
+        let mut c = Scripted(vec![Ok([100.0, 100.0]); 3], false);
+        let r = run_episode(&mut c, key(), &opts(), None).unwrap();
+        assert_eq!(r.perturbation, None);
+        // Arms worlds refuse a perturbation (planar only so far).
+        let arm = EpisodeOptions {
+            embodiment: Embodiment::Franka,
+            ..opts()
+        };
+        let mut c = Scripted(vec![], false);
+        let err = run_episode_in(&mut c, key(), &arm, &choice, None).unwrap_err();
+        assert!(err.to_string().contains("planar"), "{err}");
     }
 
     #[test]

@@ -15,7 +15,8 @@
 //! world (a Franka Panda or a UR5e pushing on a table in 3-D, `--embodiment`); one loop
 //! serves both.
 //!
-//! Module map: [`episode`] (the runner and its one-step core), [`world`] (the planar or an
+//! Module map: [`episode`] (the runner and its one-step core), [`channel`] (a perturbed
+//! world's latency and observation noise, between controller and world), [`world`] (the planar or an
 //! arms world behind one interface), [`frames`] (every planar camera frame the harness takes),
 //! [`run_folder`] (the files of an `eval --out` folder: their rows, their text, the one reader
 //! that `pushbench report` and the web app's Browse share),
@@ -24,6 +25,7 @@
 
 #![warn(missing_docs)]
 
+pub mod channel;
 pub mod episode;
 pub mod error;
 pub mod frames;
@@ -31,9 +33,11 @@ pub mod perception;
 pub mod run_folder;
 pub mod world;
 
+pub use channel::Channel;
 pub use episode::{
     Ending, EpisodeKey, EpisodeOptions, EpisodeResult, Failure, Moment, StepHook, Transition,
-    guarded, judge, observe, run_episode, step_world,
+    guarded, judge, observe, observe_through, run_episode, run_episode_in, step_through,
+    step_world,
 };
 pub use error::HarnessError;
 pub use world::{Embodiment, World, WorldInfo, WorldStep};

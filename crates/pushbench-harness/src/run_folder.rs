@@ -10,6 +10,8 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Deserializer, Serialize};
 use thiserror::Error;
 
+use pushbench_sim::perturb::{Axis, Perturbation, WorldKind};
+
 use crate::episode::EpisodeResult;
 
 /// The run's summary (metrics, set-up, timing).
@@ -19,7 +21,8 @@ pub const EPISODES_FILE: &str = "episodes.csv";
 /// Every episode's final state (what a figure tile shows).
 pub const FINAL_STATES_FILE: &str = "final_states.json";
 
-/// The columns of `episodes.csv`, in order.
+/// The columns of `episodes.csv`, in order; a run in a perturbed world adds one column per
+/// perturbation axis ([`Axis::ALL`], named by [`Axis::name`]) after them.
 pub const CSV_HEADER: [&str; 9] = [
     "task",
     "letter",
@@ -72,6 +75,13 @@ pub struct RunConfig {
     pub max_steps: u32,
     /// Worker threads.
     pub jobs: usize,
+    /// `nominal` (gym_pusht's world) or `perturbed` (drawn per episode); absent in runs
+    /// written before perturbed worlds: nominal.
+    #[serde(default)]
+    pub world: WorldKind,
+    /// The `--perturb` overrides, `NAME=VALUE,...` (absent: none).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub perturb: String,
 }
 
 /// One row of `episodes.csv`.
@@ -96,6 +106,9 @@ pub struct EpisodeRow {
     pub failure: String,
     /// Episode wall time, ms.
     pub wall_ms: f64,
+    /// The episode's perturbed world (its axis columns; None: the nominal world).
+    #[serde(skip)]
+    pub perturbation: Option<Perturbation>,
 }
 
 fn letter_or_empty<'de, D: Deserializer<'de>>(d: D) -> Result<Option<char>, D::Error> {
@@ -121,6 +134,9 @@ pub struct FinalState {
     pub state: [f64; 5],
     /// Goal pose `[x px, y px, θ rad]`.
     pub goal: [f64; 3],
+    /// The episode's perturbed world (absent: the nominal world).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub perturbation: Option<Perturbation>,
 }
 
 /// `final_states.json`.
@@ -148,6 +164,7 @@ pub fn rows(task: &str, results: &[EpisodeResult]) -> Vec<EpisodeRow> {
             final_coverage: r.final_coverage,
             failure: r.failure.as_ref().map(|f| f.describe()).unwrap_or_default(),
             wall_ms: r.wall_ms,
+            perturbation: r.perturbation,
         })
         .collect()
 }
@@ -164,21 +181,26 @@ pub fn final_states(task: &str, random_goal: bool, results: &[EpisodeResult]) ->
                 seed: r.key.seed,
                 state: r.final_state,
                 goal: r.goal,
+                perturbation: r.perturbation,
             })
             .collect(),
     }
 }
 
 /// `episodes.csv` text: RFC 4180 (fields with commas, quotes or line breaks quoted), `\n`
-/// line ends, coverage in Rust's shortest round-trip form, wall time to 0.001 ms.
+/// line ends, coverage in Rust's shortest round-trip form, wall time to 0.001 ms; when any
+/// row ran in a perturbed world, the axis columns follow (shortest round-trip values, empty
+/// for a nominal row).
 pub fn csv_text(rows: &[EpisodeRow]) -> String {
+    let perturbed = rows.iter().any(|r| r.perturbation.is_some());
     let mut w = csv::WriterBuilder::new()
         .terminator(csv::Terminator::Any(b'\n'))
         .from_writer(Vec::new());
     // Writing to memory cannot fail; a record of strings always encodes.
-    let _ = w.write_record(CSV_HEADER);
+    let axes = Axis::ALL.iter().map(|a| a.name());
+    let _ = w.write_record(CSV_HEADER.into_iter().chain(axes.filter(|_| perturbed)));
     for r in rows {
-        let _ = w.write_record([
+        let mut record = vec![
             r.task.clone(),
             r.letter.map(String::from).unwrap_or_default(),
             r.seed.to_string(),
@@ -188,30 +210,71 @@ pub fn csv_text(rows: &[EpisodeRow]) -> String {
             r.final_coverage.to_string(),
             r.failure.clone(),
             format!("{:.3}", r.wall_ms),
-        ]);
+        ];
+        if perturbed {
+            record.extend(Axis::ALL.iter().map(|&a| {
+                r.perturbation
+                    .map(|p| p.get(a).to_string())
+                    .unwrap_or_default()
+            }));
+        }
+        let _ = w.write_record(record);
     }
     let bytes = w.into_inner().unwrap_or_default();
     String::from_utf8(bytes).unwrap_or_default()
 }
 
-/// Parses `episodes.csv` text (its header checked against [`CSV_HEADER`]).
+/// Parses `episodes.csv` text (its header checked against [`CSV_HEADER`], optionally
+/// followed by the perturbation axes' columns).
 pub fn parse_csv(text: &str) -> Result<Vec<EpisodeRow>, String> {
     let mut reader = csv::Reader::from_reader(text.as_bytes());
-    let header = reader.headers().map_err(|e| e.to_string())?;
+    let header = reader.headers().map_err(|e| e.to_string())?.clone();
     if header.is_empty() {
         return Err("empty file".into());
     }
-    if header.iter().ne(CSV_HEADER) {
+    let axes = Axis::ALL.iter().map(|a| a.name());
+    let perturbed = header.len() > CSV_HEADER.len();
+    let expected: Vec<&str> = CSV_HEADER
+        .into_iter()
+        .chain(axes.filter(|_| perturbed))
+        .collect();
+    if header.iter().ne(expected.iter().copied()) {
         return Err(format!(
-            "unexpected header {:?} (expected {CSV_HEADER:?})",
+            "unexpected header {:?} (expected {CSV_HEADER:?}, optionally followed by the perturbation axes)",
             header.iter().collect::<Vec<_>>()
         ));
     }
     reader
-        .deserialize()
+        .records()
         .enumerate()
-        .map(|(i, r)| r.map_err(|e| format!("line {}: {e}", i + 2)))
+        .map(|(i, record)| {
+            let line = |e: String| format!("line {}: {e}", i + 2);
+            let record = record.map_err(|e| line(e.to_string()))?;
+            let mut row: EpisodeRow = record
+                .deserialize(Some(&header))
+                .map_err(|e| line(e.to_string()))?;
+            if perturbed {
+                row.perturbation = perturbation_of(&record).map_err(line)?;
+            }
+            Ok(row)
+        })
         .collect()
+}
+
+/// The perturbation in a row's axis columns (None when they are all empty: a nominal row).
+fn perturbation_of(record: &csv::StringRecord) -> Result<Option<Perturbation>, String> {
+    let cells: Vec<&str> = record.iter().skip(CSV_HEADER.len()).collect();
+    if cells.iter().all(|c| c.is_empty()) {
+        return Ok(None);
+    }
+    let mut p = Perturbation::nominal();
+    for (&axis, cell) in Axis::ALL.iter().zip(cells) {
+        let v: f64 = cell
+            .parse()
+            .map_err(|_| format!("{}: {cell:?} is not a number", axis.name()))?;
+        p.set(axis, axis.check(v).map_err(|e| e.to_string())?);
+    }
+    Ok(Some(p))
 }
 
 /// An `eval --out` folder as read: the summary (of the type the reader asked for), the
@@ -265,6 +328,7 @@ mod tests {
             final_coverage: 0.123_456_789_012_345_6,
             failure: failure.into(),
             wall_ms: 12.5,
+            perturbation: None,
         }
     }
 
@@ -289,6 +353,41 @@ mod tests {
              alphabet,,3,true,720,4,0.1234567890123456,,12.500\n"
         );
         assert_eq!(parse_csv(&text).unwrap(), rows);
+    }
+
+    #[test]
+    fn perturbed_rows_carry_their_axes_and_round_trip() {
+        let mut rows = vec![row(Some('B'), true, ""), row(Some('C'), false, "timeout")];
+        rows[0].perturbation = Some(Perturbation::draw(3));
+        rows[1].perturbation = Some(Perturbation::nominal());
+        let text = csv_text(&rows);
+        let header = text.lines().next().unwrap();
+        let axes: Vec<&str> = Axis::ALL.iter().map(|a| a.name()).collect();
+        assert_eq!(
+            header,
+            format!("{},{}", CSV_HEADER.join(","), axes.join(","))
+        );
+        assert!(
+            text.lines()
+                .nth(2)
+                .unwrap()
+                .ends_with(",0,0,1,0,0,1,1,0,0,0"),
+            "{text}"
+        );
+        assert_eq!(parse_csv(&text).unwrap(), rows);
+        // A bad axis value names the line and the axis.
+        let bad = text.replacen(",0,0,1,0,0,1,1,0,0,0", ",0,0,1,0,0,1,1,9,0,0", 1);
+        let err = parse_csv(&bad).unwrap_err();
+        assert!(
+            err.contains("line 3") && err.contains("latency_steps"),
+            "{err}"
+        );
+        // Nominal rows alone keep the old columns.
+        assert!(
+            csv_text(&[row(None, true, "")]).starts_with(
+                "task,letter,seed,success,steps,pushes,final_coverage,failure,wall_ms\n"
+            )
+        );
     }
 
     #[test]

@@ -11,6 +11,7 @@ use pushbench_arms::env::{ArmEnv, ArmEnvConfig};
 use pushbench_arms::robot::Robot;
 use pushbench_planar::geometry::Point;
 use pushbench_sim::env::{Env, EnvConfig};
+use pushbench_sim::perturb::Perturbation;
 use pushbench_sim::render::Rgb8Image;
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
@@ -167,6 +168,21 @@ impl World {
         }
     }
 
+    /// Runs the next resets in the perturbed world `p` (None: the nominal world). Perturbed
+    /// worlds are planar so far: an arms world refuses one.
+    pub fn set_perturbation(&mut self, p: Option<Perturbation>) -> Result<(), HarnessError> {
+        match self {
+            World::Planar(e) => e.set_perturbation(p),
+            World::Arm(_) if p.is_some() => {
+                return Err(HarnessError::Invalid(
+                    "perturbed worlds are planar only so far (--embodiment planar)".into(),
+                ));
+            }
+            World::Arm(_) => {}
+        }
+        Ok(())
+    }
+
     /// Resets to the seed's draw (gym_pusht's, in both worlds); returns the observation and
     /// the info.
     pub fn reset(&mut self, seed: u64) -> Result<([f64; 5], WorldInfo), HarnessError> {
@@ -301,7 +317,7 @@ impl World {
     /// under `full`, the 3-D block's physics; docs/arms.md).
     pub fn spec(&mut self, visibility: Visibility) -> Result<TaskSpec, HarnessError> {
         match self {
-            World::Planar(e) => Ok(TaskSpec::new(e.config(), e.goal(), visibility)?),
+            World::Planar(e) => Ok(e.task_spec(visibility)?),
             World::Arm(e) => Ok(e.task_spec(visibility)?),
         }
     }

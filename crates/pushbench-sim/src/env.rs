@@ -8,9 +8,11 @@ use crate::SimError;
 use crate::block::{self, BlockGeometry};
 use crate::chipmunk::DebugDrawCall;
 use crate::geometry::{Point, transform_point};
+use crate::perturb::{self, Perturbation};
 use crate::pushes::{PushCounter, bounding_radius, surface_gap, trigger_gap};
 use crate::render::{DrawOp, Layers, Renderer, Rgb8Image, light_color};
 use crate::rng::NumpyRng;
+use crate::spec::{TaskSpec, Visibility};
 use crate::world::World;
 use pushbench_planar::constants::{PUSHER_RADIUS_PX, WALLS};
 use pushbench_planar::coverage::{overlap_area, pieces_area};
@@ -117,6 +119,8 @@ pub struct Env {
     /// The block's [`bounding_radius`] about its body origin, px.
     block_radius_px: f64,
     renderer: Renderer,
+    /// The physics of a perturbed world, from the next reset on (None: gym_pusht's).
+    perturbation: Option<Perturbation>,
 }
 
 impl Env {
@@ -142,6 +146,7 @@ impl Env {
             n_contacts: 0,
             block_radius_px: bounding_radius(&block.exterior),
             renderer: Renderer::new(),
+            perturbation: None,
         };
         env.set_goal(DEFAULT_GOAL);
         env.coverage = env.compute_coverage();
@@ -161,6 +166,28 @@ impl Env {
     /// The block geometry.
     pub fn block(&self) -> &'static BlockGeometry {
         self.block
+    }
+
+    /// Runs the next resets in the perturbed world `p` (None: gym_pusht's, the default). The
+    /// world applies its physical axes (mass properties, friction, damping, gains); latency
+    /// and observation noise are the harness's. The reset draws are the nominal ones.
+    pub fn set_perturbation(&mut self, p: Option<Perturbation>) {
+        self.perturbation = p;
+    }
+
+    /// The perturbed world the resets build (None: gym_pusht's).
+    pub fn perturbation(&self) -> Option<&Perturbation> {
+        self.perturbation.as_ref()
+    }
+
+    /// The task spec of the current episode redacted to `visibility`: under `full` it states
+    /// this world's physics (a perturbed world's drawn values).
+    pub fn task_spec(&self, visibility: Visibility) -> Result<TaskSpec, SimError> {
+        let mut spec = TaskSpec::new(&self.config, self.goal, visibility)?;
+        if let Some(p) = &self.perturbation {
+            p.state_in_spec(self.block, &mut spec);
+        }
+        Ok(spec)
     }
 
     /// gym_pusht's `reset(seed=seed)`: reseeds when `seed` is given (otherwise continues the
@@ -224,8 +251,7 @@ impl Env {
 
     /// `allow_reset_overlap`: a seeded draw's overlap with a wall is not an escape.
     fn start_episode(&mut self, state: [f64; 5], goal: [f64; 3], allow_reset_overlap: bool) {
-        self.world = World::new(self.block);
-        self.world.set_state(state);
+        self.world = perturb::world_at(self.block, self.perturbation.as_ref(), state);
         self.set_goal(goal);
         self.steps = 0;
         self.pushes = PushCounter::default();

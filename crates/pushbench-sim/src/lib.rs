@@ -9,6 +9,7 @@
 //! This crate knows nothing of controllers. Module map:
 //! - `chipmunk` (private): the only `unsafe` code: a small safe binding to Chipmunk 7.0.3.
 //! - [`physics`]: a Chipmunk world built from plain parts (the env's world, controllers' twins).
+//! - [`perturb`]: what a perturbed world changes (`--world perturbed`), drawn per episode.
 //! - [`rng`]: numpy's `SeedSequence` → `PCG64` → `Generator`, bit for bit.
 //! - [`geometry`]: re-export of `pushbench_planar::geometry`.
 //! - [`block`]: block geometry (gym_pusht's T, the alphabet letters) as plain data.
@@ -26,6 +27,7 @@ mod chipmunk;
 pub mod env;
 pub mod error;
 pub mod letters;
+pub mod perturb;
 pub mod physics;
 pub mod pushes;
 pub mod render;

@@ -38,6 +38,13 @@ pub struct WorldParts {
     pub walls: Vec<(Point, Point)>,
     /// Wall segment radius, px.
     pub wall_radius_px: f64,
+    /// Coulomb friction coefficient between the pusher and the block (0: gym_pusht's
+    /// frictionless contact; walls stay frictionless whatever it is).
+    pub pusher_friction: f64,
+    /// Chipmunk's space damping: the fraction of the block's velocity kept after 1 s of free
+    /// sliding (0: gym_pusht's, the velocity is gone every substep; the kinematic pusher
+    /// ignores it).
+    pub damping: f64,
 }
 
 impl WorldParts {
@@ -57,6 +64,8 @@ impl WorldParts {
             pusher,
             walls: WALLS.to_vec(),
             wall_radius_px: WALL_RADIUS_PX,
+            pusher_friction: 0.0,
+            damping: 0.0,
         }
     }
 }
@@ -71,15 +80,17 @@ pub struct PhysicsWorld {
 }
 
 impl PhysicsWorld {
-    /// Builds the world as `PushTEnv._setup` does: damping 0, no gravity, the walls on the
-    /// static body, the pusher at `pusher` (added, then given its velocity), the block at
-    /// origin pose `pose` `[x px, y px, θ rad]` at rest (angle set before position, so the
-    /// origin lands exactly there whatever the centre of gravity), and the contact-point
-    /// counter of gym_pusht's collision handler.
+    /// Builds the world as `PushTEnv._setup` does: the parts' damping (gym_pusht's 0), no
+    /// gravity, the walls on the static body, the pusher at `pusher` (added, then given its
+    /// velocity), the block at origin pose `pose` `[x px, y px, θ rad]` at rest (angle set
+    /// before position, so the origin lands exactly there whatever the centre of gravity),
+    /// and the contact-point counter of gym_pusht's collision handler. A non-zero pusher
+    /// friction is set on the shapes (gym_pusht's `body.friction = 1` lines set a body
+    /// attribute Chipmunk never reads: its shapes are frictionless).
     pub fn build(parts: &WorldParts, pose: [f64; 3], pusher: PusherState) -> PhysicsWorld {
         let mut space = Space::new();
         space.set_gravity([0.0, 0.0]);
-        space.set_damping(0.0);
+        space.set_damping(parts.damping);
 
         // pymunk's `space.static_body` is created (and added) on first use, by the first wall.
         let static_body = space.new_static_body();
@@ -94,6 +105,11 @@ impl PhysicsWorld {
         space.set_position(agent, pusher.p);
         let agent_shape = space.new_circle(agent, parts.pusher.radius_px(), [0.0, 0.0]);
         space.set_shape_color(agent_shape, opaque(ROYAL_BLUE));
+        if parts.pusher_friction != 0.0 {
+            // Chipmunk's contact friction is the product of the shapes' values: μ on the
+            // pusher, 1 on the block, 0 (the default) on the walls.
+            space.set_shape_friction(agent_shape, parts.pusher_friction);
+        }
         space.add_body(agent);
         space.add_shape(agent_shape);
         space.set_velocity(agent, pusher.v);
@@ -107,6 +123,9 @@ impl PhysicsWorld {
         for &s in &block_shapes {
             space.set_shape_color(s, opaque(LIGHT_SLATE_GRAY));
             space.set_shape_filter(s, u32::MAX, u32::MAX);
+            if parts.pusher_friction != 0.0 {
+                space.set_shape_friction(s, 1.0);
+            }
         }
         space.set_center_of_gravity(block, parts.center_of_gravity);
         space.set_angle(block, pose[2]);

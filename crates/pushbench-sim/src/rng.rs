@@ -353,6 +353,23 @@ impl NumpyRng {
     }
 }
 
+/// The generator as a `rand_core` source (for distributions numpy's subset here lacks, e.g.
+/// `rand_distr::Normal` for observation noise): 32- and 64-bit draws straight from the
+/// PCG64 stream.
+impl rand_core::RngCore for NumpyRng {
+    fn next_u32(&mut self) -> u32 {
+        self.bit_generator.next_u32()
+    }
+
+    fn next_u64(&mut self) -> u64 {
+        self.bit_generator.next_u64()
+    }
+
+    fn fill_bytes(&mut self, dst: &mut [u8]) {
+        rand_core::impls::fill_bytes_via_next(self, dst)
+    }
+}
+
 /// numpy's `buffered_bounded_lemire_uint32`: uniform on `[0, rng]` from 32-bit draws.
 /// `rng` must be below `u32::MAX`.
 fn lemire_u32(bg: &mut Pcg64, rng: u32) -> u32 {

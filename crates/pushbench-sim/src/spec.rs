@@ -107,6 +107,11 @@ pub struct TaskSpec {
     /// Physics substeps per control step (full).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub substeps: Option<u32>,
+    /// Time constant of the block's velocity decay while it slides on the table, s (full,
+    /// perturbed worlds whose block slides; absent: 0, gym_pusht's quasi-static block whose
+    /// velocity is gone every substep).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub block_damping_tau: Option<f64>,
     /// Largest speed of the pusher's drive, px/s (full; arms worlds: the arm's Cartesian
     /// speed limit; absent: unlimited, as gym_pusht's kinematic disc).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -171,6 +176,7 @@ impl TaskSpec {
             pd_gains: None,
             dt: None,
             substeps: None,
+            block_damping_tau: None,
             pusher_max_speed: None,
             embodiment: None,
             block_height: None,

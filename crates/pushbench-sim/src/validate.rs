@@ -20,7 +20,8 @@
 //! - `pusher_radius` in (0, [`MAX_PUSHER_RADIUS_PX`]]; `mass`, `moment` finite and positive
 //!   (at most [`MAX_MASS`], [`MAX_MOMENT`]); `friction` finite in [0, [`MAX_FRICTION`]];
 //!   `dt` in (0, [`MAX_DT_S`]] s; `substeps` in 1..=[`MAX_SUBSTEPS`]; `pusher_max_speed` in
-//!   (0, [`MAX_PUSHER_SPEED_PX_S`]] px/s.
+//!   (0, [`MAX_PUSHER_SPEED_PX_S`]] px/s; `block_damping_tau` finite in
+//!   [0, [`MAX_DAMPING_TAU_S`]] s.
 //! - `pd_gains` `[kp, kv]`: finite, kp > 0, kv ≥ 0, and the pusher's PD drive stable at the
 //!   spec's `dt` (gym_pusht's 0.01 s when absent): with a = kp·dt², b = kv·dt, the
 //!   semi-implicit update (v ← v + (kp·e − kv·v)·dt, p ← p + v·dt) is stable iff
@@ -48,6 +49,8 @@ pub const MAX_FRICTION: f64 = 100.0;
 pub const MAX_DT_S: f64 = 1.0;
 /// Largest pusher speed limit accepted, px/s.
 pub const MAX_PUSHER_SPEED_PX_S: f64 = 1.0e6;
+/// Longest time constant of the block's sliding accepted, s.
+pub const MAX_DAMPING_TAU_S: f64 = 1.0e3;
 /// Most physics substeps per control step accepted.
 pub const MAX_SUBSTEPS: u32 = 1000;
 /// Turns whose |sine| is below this count as collinear (a degenerate vertex).
@@ -215,6 +218,7 @@ impl TaskSpec {
             ("pd_gains", self.pd_gains.is_some()),
             ("dt", self.dt.is_some()),
             ("substeps", self.substeps.is_some()),
+            ("block_damping_tau", self.block_damping_tau.is_some()),
             ("pusher_max_speed", self.pusher_max_speed.is_some()),
         ];
         let geometry = [
@@ -276,6 +280,9 @@ impl TaskSpec {
         }
         if let Some(dt) = self.dt {
             positive_at_most("dt", dt, MAX_DT_S)?;
+        }
+        if let Some(tau) = self.block_damping_tau {
+            finite_in("block_damping_tau", tau, 0.0, MAX_DAMPING_TAU_S)?;
         }
         if let Some(v) = self.pusher_max_speed {
             positive_at_most("pusher_max_speed", v, MAX_PUSHER_SPEED_PX_S)?;
@@ -367,6 +374,14 @@ mod tests {
                 Box::new(|s| s.substeps = Some(MAX_SUBSTEPS + 1)),
             ),
             ("friction", Box::new(|s| s.friction = Some(-0.1))),
+            (
+                "block_damping_tau",
+                Box::new(|s| s.block_damping_tau = Some(f64::NAN)),
+            ),
+            (
+                "block_damping_tau",
+                Box::new(|s| s.block_damping_tau = Some(-0.01)),
+            ),
             (
                 "pusher_max_speed",
                 Box::new(|s| s.pusher_max_speed = Some(0.0)),
@@ -488,6 +503,9 @@ mod tests {
         let mut spec = TaskSpec::for_task(Task::Alphabet('B'), Visibility::Shape).unwrap();
         spec.pusher_max_speed = Some(1000.0);
         assert!(msg(&spec).starts_with("pusher_max_speed"));
+        let mut spec = TaskSpec::for_task(Task::Alphabet('B'), Visibility::Shape).unwrap();
+        spec.block_damping_tau = Some(0.02);
+        assert!(msg(&spec).starts_with("block_damping_tau"));
         let mut spec = TaskSpec::for_task(Task::Alphabet('B'), Visibility::Blind).unwrap();
         spec.pusher_radius = Some(15.0);
         assert!(msg(&spec).starts_with("pusher_radius"));

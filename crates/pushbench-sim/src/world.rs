@@ -23,18 +23,23 @@ impl World {
     /// Builds the world as `PushTEnv._setup` does: walls on a fresh static body, the pusher at
     /// (256, 400), the block at (256, 300) with angle 0, and the contact-point counter.
     pub fn new(block: &BlockGeometry) -> World {
-        let parts = WorldParts::in_arena(
+        World::from_parts(&WorldParts::in_arena(
             block.pieces.clone(),
             block.mass,
             block.moment,
             block.center_of_gravity,
             PusherModel::gym_pusht(),
-        );
+        ))
+    }
+
+    /// [`World::new`] for a block and drive of other physics (a perturbed world's: moved
+    /// centre of gravity, friction, damping, gains; [`crate::perturb`]).
+    pub fn from_parts(parts: &WorldParts) -> World {
         let pusher = PusherState {
             p: [256.0, 400.0],
             v: [0.0, 0.0],
         };
-        let physics = PhysicsWorld::build(&parts, [256.0, 300.0, 0.0], pusher);
+        let physics = PhysicsWorld::build(parts, [256.0, 300.0, 0.0], pusher);
         let piece_vertices = physics
             .block_shapes
             .iter()

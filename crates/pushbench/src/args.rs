@@ -1,11 +1,12 @@
-//! Options several commands share: `--task`, `--letter`, `--state` and `--embodiment`
-//! (which world), `--obs` and `--visibility` (what a controller is given).
+//! Options several commands share: `--task`, `--letter`, `--state`, `--embodiment` and
+//! `--world`/`--perturb` (which world), `--obs` and `--visibility` (what a controller is given).
 
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use pushbench_control::ObsKind;
 use pushbench_harness::Embodiment;
 use pushbench_sim::env::{Env, EnvConfig, Task};
+use pushbench_sim::perturb::{Overrides, WorldKind};
 use pushbench_sim::spec::Visibility;
 
 /// `push-t` or `alphabet`.
@@ -58,6 +59,31 @@ impl VisibilityArg {
             VisibilityArg::Blind => Visibility::Blind,
         }
     }
+}
+
+/// `--world`: the base of every episode's world (docs/perturbed.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+pub enum WorldArg {
+    /// gym_pusht's world.
+    #[default]
+    Nominal,
+    /// Physics, latency and observation noise drawn per episode from its seed.
+    Perturbed,
+}
+
+impl WorldArg {
+    /// As the simulator's world kind.
+    pub fn kind(self) -> WorldKind {
+        match self {
+            WorldArg::Nominal => WorldKind::Nominal,
+            WorldArg::Perturbed => WorldKind::Perturbed,
+        }
+    }
+}
+
+/// Parses `--perturb NAME=VALUE[,NAME=VALUE]` (the axes of docs/perturbed.md).
+pub fn parse_overrides(s: &str) -> Result<Overrides, String> {
+    Overrides::parse(s).map_err(|e| e.to_string())
 }
 
 /// `--embodiment`: who pushes.

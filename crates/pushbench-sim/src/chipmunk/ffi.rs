@@ -165,6 +165,7 @@ unsafe extern "C" {
     pub fn cpPolyShapeGetVert(shape: *const cpShape, index: c_int) -> cpVect;
     pub fn cpShapeFree(shape: *mut cpShape);
     pub fn cpShapeSetFilter(shape: *mut cpShape, filter: cpShapeFilter);
+    pub fn cpShapeSetFriction(shape: *mut cpShape, friction: f64);
     pub fn cpShapeSetUserData(shape: *mut cpShape, data: *mut c_void);
     pub fn cpShapeGetUserData(shape: *const cpShape) -> *mut c_void;
 

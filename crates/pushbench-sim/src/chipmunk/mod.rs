@@ -300,6 +300,13 @@ impl Space {
         unsafe { ffi::cpShapeSetFilter(self.shape(shape), filter) }
     }
 
+    /// `cpShapeSetFriction`: the shape's Coulomb friction coefficient (Chipmunk's contact
+    /// uses the product of the two shapes' values; 0 by default, as every gym_pusht shape).
+    pub fn set_shape_friction(&mut self, shape: ShapeId, friction: f64) {
+        // SAFETY: valid shape owned by self.
+        unsafe { ffi::cpShapeSetFriction(self.shape(shape), friction) }
+    }
+
     /// Sets the fill colour that [`Space::debug_draw`] reports for this shape (pymunk's
     /// `shape.color`), RGBA 0–255.
     pub fn set_shape_color(&mut self, shape: ShapeId, rgba: [u8; 4]) {

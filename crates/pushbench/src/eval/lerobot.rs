@@ -159,6 +159,11 @@ pub fn run(
     if policy.is_empty() {
         bail!("--controller lerobot:PATH needs the policy folder (or hub id) after `lerobot:`");
     }
+    if !plan.world.is_nominal() {
+        bail!(
+            "--controller lerobot:PATH runs in the nominal world only (no --world perturbed, no --perturb)"
+        );
+    }
     if plan.opts.embodiment != Embodiment::Planar {
         bail!(
             "--controller lerobot:PATH runs in the planar world only (LeRobot's Push-T \
@@ -265,6 +270,7 @@ fn outcome_of(py: PyResult, plan: &RunPlan) -> anyhow::Result<LerobotOutcome> {
             act_cpu_ms: Vec::new(),
             final_state: e.final_state,
             goal: e.goal,
+            perturbation: None,
         };
         if let (Some(video), Some(actions)) = (plan.video.as_ref(), e.actions.as_deref()) {
             match replay_video(key, plan, video, actions, &result) {
@@ -327,6 +333,7 @@ mod tests {
     use super::*;
     use pushbench_control::ObsKind;
     use pushbench_harness::EpisodeOptions;
+    use pushbench_sim::perturb::WorldChoice;
     use pushbench_sim::spec::Visibility;
 
     fn plan(keys: Vec<EpisodeKey>) -> RunPlan {
@@ -345,6 +352,7 @@ mod tests {
             jobs: 1,
             video: None,
             progress: false,
+            world: WorldChoice::nominal(),
         }
     }
 

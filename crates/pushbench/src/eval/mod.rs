@@ -28,9 +28,10 @@ use pushbench_sim::env::{EnvConfig, Task};
 use self::pool::{RunPlan, VideoMode, VideoPlan};
 use self::selection::SeedRange;
 use self::summary::{RunConfig, Summary};
-use crate::args::{EmbodimentArg, ObsArg, VisibilityArg};
+use crate::args::{EmbodimentArg, ObsArg, VisibilityArg, WorldArg, parse_overrides};
 use crate::figures;
 use crate::output::gif::DEFAULT_VIDEO_SIZE_PX;
+use pushbench_sim::perturb::{Overrides, WorldChoice};
 
 /// Most episodes one run accepts (each result is kept in memory until the end).
 pub const MAX_EPISODES: u64 = 1_000_000;
@@ -80,6 +81,15 @@ pub struct RunArgs {
     /// stick on a table in 3-D (MuJoCo; docs/arms.md).
     #[arg(long, value_enum, default_value = "planar")]
     pub embodiment: EmbodimentArg,
+    /// The world: gym_pusht's (nominal), or one drawn per episode from its seed (perturbed:
+    /// block centre of gravity and moment, pusher friction, sliding, PD gains, latency,
+    /// state noise; docs/perturbed.md).
+    #[arg(long, value_enum, default_value = "nominal")]
+    pub world: WorldArg,
+    /// Fix perturbation axes, NAME=VALUE[,NAME=VALUE] (e.g. pusher_friction=0.3,latency_steps=0):
+    /// in a perturbed world the rest stay drawn; in the nominal world only these change.
+    #[arg(long, value_parser = parse_overrides)]
+    pub perturb: Option<Overrides>,
     /// lerobot:PATH only: environments per inference batch (lerobot-eval's
     /// --eval.batch_size) [default: min(50, seeds)].
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=4096))]
@@ -151,6 +161,13 @@ pub fn evaluate(sel: &Selection, args: &RunArgs) -> anyhow::Result<Evaluation> {
         World::new(args.embodiment.embodiment(), EnvConfig::benchmark(task))
             .with_context(|| format!("building the {} world", task_name(task)))?;
     }
+    let world = WorldChoice {
+        kind: args.world.kind(),
+        overrides: args.perturb.clone().unwrap_or_default(),
+    };
+    if !world.is_nominal() && args.embodiment.embodiment() != Embodiment::Planar {
+        bail!("--world perturbed and --perturb are planar only so far (--embodiment planar)");
+    }
     if args.video != VideoMode::None && args.out.is_none() {
         bail!(
             "--video {} needs --out DIR (videos go to DIR/videos/)",
@@ -197,6 +214,7 @@ pub fn evaluate(sel: &Selection, args: &RunArgs) -> anyhow::Result<Evaluation> {
         jobs,
         video,
         progress: !args.json && std::io::stdout().is_terminal(),
+        world: world.clone(),
     };
     let (outcome, lerobot_run) = match &lerobot_policy {
         Some(policy) => {
@@ -234,6 +252,8 @@ pub fn evaluate(sel: &Selection, args: &RunArgs) -> anyhow::Result<Evaluation> {
             .max_steps
             .unwrap_or(first_task(sel).default_max_steps()),
         jobs,
+        world: world.kind,
+        perturb: world.overrides.to_string(),
     };
     let mut summary = Summary::build(config, &outcome.results, outcome.wall_s);
     summary.embodiment = opts.embodiment.name().to_string();

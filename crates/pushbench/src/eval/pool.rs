@@ -14,7 +14,8 @@ use std::time::{Duration, Instant};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use pushbench_control::{Controller, registry};
-use pushbench_harness::{EpisodeKey, EpisodeOptions, EpisodeResult, StepHook, run_episode};
+use pushbench_harness::{EpisodeKey, EpisodeOptions, EpisodeResult, StepHook, run_episode_in};
+use pushbench_sim::perturb::WorldChoice;
 
 use crate::output::gif::GifRecorder;
 
@@ -57,6 +58,8 @@ pub struct RunPlan {
     pub video: Option<VideoPlan>,
     /// Show a progress bar (on stderr).
     pub progress: bool,
+    /// The world of each episode: nominal, or perturbed per seed (`--world`, `--perturb`).
+    pub world: WorldChoice,
 }
 
 /// The results of a run, in the order of the plan's keys.
@@ -190,7 +193,13 @@ fn pass(
                             (Recording::KeepAll, Some(video)) => {
                                 recorded_episode(c.as_mut(), key, plan, video, &warnings)
                             }
-                            _ => Ok(run_episode(c.as_mut(), key, &plan.opts, None)?),
+                            _ => Ok(run_episode_in(
+                                c.as_mut(),
+                                key,
+                                &plan.opts,
+                                &plan.world,
+                                None,
+                            )?),
                         }
                     })();
                     match outcome {
@@ -245,10 +254,11 @@ fn recorded_episode(
     let name = video_name(&key);
     let tmp = video.dir.join(format!(".{name}.part"));
     let mut recorder = GifRecorder::create(&tmp, video.size_px, &label(&key))?;
-    let result = run_episode(
+    let result = run_episode_in(
         controller,
         key,
         &plan.opts,
+        &plan.world,
         Some(&mut recorder as &mut dyn StepHook),
     );
     let final_path = video.dir.join(&name);

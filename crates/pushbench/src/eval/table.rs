@@ -3,6 +3,8 @@
 
 use std::fmt::Write;
 
+use pushbench_sim::perturb::WorldKind;
+
 use super::metrics::Metrics;
 use super::summary::Summary;
 
@@ -101,6 +103,14 @@ pub fn render(s: &Summary) -> String {
         if c.random_goal { ", random goals" } else { "" },
         c.max_steps
     );
+    if c.world != WorldKind::Nominal || !c.perturb.is_empty() {
+        let fixed = if c.perturb.is_empty() {
+            String::new()
+        } else {
+            format!(", fixed {}", c.perturb)
+        };
+        let _ = writeln!(out, "World: {}{fixed}", c.world.name());
+    }
     let _ = writeln!(out);
     let header = [
         "Policy",
