@@ -7,7 +7,7 @@
 //!
 //! Server → page: `hello`, `scene` (an episode's fixed geometry), `frame` (the state after
 //! a step), `target` (the action target as the server holds it, sent at once for each
-//! pointer message), `episode_end`, `record` (the dataset's status), `error`, `pong`.
+//! pointer message in Play), `episode_end`, `record` (the dataset's status), `error`, `pong`.
 
 use pushbench_control::ObsKind;
 use pushbench_sim::env::Task;
@@ -246,9 +246,33 @@ pub struct FrameMsg {
     /// A camera frame, a PNG data URL: the one a vision controller saw (Watch), and for an
     /// arm the calibrated 96 × 96 camera's with every view.
     pub camera: Option<String>,
-    /// An arm's arena view, the overview camera's frame ([`crate::view::VIEW_PX`] px), a PNG
-    /// data URL; None for the planar world (drawn from `obs`) and between an arm's frames.
+    /// An arm's arena view, the overview camera's frame ([`crate::view::VIEW_PX`] px), a raw
+    /// RGB data URL ([`crate::view::RGB_URL_PREFIX`]); None for the planar world (drawn from
+    /// `obs`) and between an arm's frames.
     pub view: Option<String>,
+    /// Where the server's time went for a frame that carries a view (None otherwise): the
+    /// page adds its own stages and the browser test reports them (docs/serve.md, Latency).
+    pub timing: Option<FrameTiming>,
+}
+
+/// The server's stages of an arm's frame, ms (wall clock, the session's thread).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FrameTiming {
+    /// From the session taking the pointer message `seq` to the start of the step that used
+    /// it: the wait for the 10 Hz tick (None for a frame no step made).
+    pub wait_ms: Option<f64>,
+    /// The world's step (None for a frame no step made).
+    pub step_ms: Option<f64>,
+    /// Rendering the arena view (the overview camera).
+    pub view_ms: f64,
+    /// Rendering the calibrated camera.
+    pub camera_ms: f64,
+    /// Encoding both frames into their data URLs (the view's raw bytes in base64, the
+    /// camera's PNG).
+    pub encode_ms: f64,
+    /// From the session taking the pointer message `seq` to this frame being queued for the
+    /// socket (None before any pointer message).
+    pub pointer_to_queued_ms: Option<f64>,
 }
 
 /// How an episode ended.
@@ -293,7 +317,8 @@ pub enum ServerMsg {
     },
     /// A state.
     Frame(FrameMsg),
-    /// The action target as the server now holds it (sent for each pointer message).
+    /// The action target as the server now holds it: sent for each pointer message in Play
+    /// as soon as the session has it queued (it takes it before its next step).
     Target {
         /// The pointer message's sequence number.
         seq: u64,

@@ -14,7 +14,7 @@
 //! ([`crate::view`]), at most one pair every [`ARM_FRAME_INTERVAL_MS`].
 
 use std::sync::Arc;
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, TrySendError, sync_channel};
 use std::time::{Duration, Instant};
 
@@ -25,11 +25,12 @@ use tokio::sync::mpsc::Sender;
 use crate::config::ServeConfig;
 use crate::episode::{CAMERA_SIZE_PX, ControllerRun, EpisodeSettings, Mode, make_world};
 use crate::protocol::{
-    ClientMsg, EpisodeEnd, FrameMsg, MAX_SEED, RecordRequest, ServerMsg, SettingsEcho, check_speed,
+    ClientMsg, EpisodeEnd, FrameMsg, FrameTiming, MAX_SEED, RecordRequest, ServerMsg, SettingsEcho,
+    check_speed,
 };
 use crate::recorder::{Keep, RecordStatus, RecordedEpisode, Recorder, Target};
 use crate::scene::Scene;
-use crate::view::{VIEW_PX, png_data_url, view_url};
+use crate::view::{VIEW_PX, png_data_url, rgb_data_url};
 
 /// Distance from the pusher within which the pointer takes it over, px (gym_pusht's 30).
 pub const GRAB_RADIUS_PX: f64 = 30.0;
@@ -101,6 +102,7 @@ impl Drop for Slot {
 /// The page side's handle: messages go in; dropping it ends the session.
 pub struct SessionHandle {
     inbox: SyncSender<ClientMsg>,
+    playing: Arc<AtomicBool>,
 }
 
 impl SessionHandle {
@@ -108,11 +110,26 @@ impl SessionHandle {
     pub fn send(&self, msg: ClientMsg) -> bool {
         !matches!(self.inbox.try_send(msg), Err(TrySendError::Full(_)))
     }
+
+    /// Whether the session plays an episode in Play mode: its pointer messages are action
+    /// targets, acknowledged ([`ServerMsg::Target`]) by the socket as soon as they are
+    /// queued, so the page's target never waits for a step or an arm's frames in progress.
+    pub fn takes_pointer(&self) -> bool {
+        self.playing.load(Ordering::SeqCst)
+    }
+}
+
+/// The action target of a pointer at (`x`, `y`) px: the point clamped to the arena.
+pub fn pointer_target(x: f64, y: f64) -> [f64; 2] {
+    let [x0, y0, x1, y1] = pushbench_sim::env::ARENA;
+    [x.clamp(x0, x1), y.clamp(y0, y1)]
 }
 
 /// Starts a session thread in `slot`, sending to `out`.
 pub fn spawn(slot: Slot, out: Sender<ServerMsg>) -> std::io::Result<SessionHandle> {
     let (tx, rx) = sync_channel(INBOX);
+    let playing = Arc::new(AtomicBool::new(false));
+    let flag = playing.clone();
     std::thread::Builder::new()
         .name(format!("pb-session-{}", slot.id))
         .spawn(move || {
@@ -121,6 +138,7 @@ pub fn spawn(slot: Slot, out: Sender<ServerMsg>) -> std::io::Result<SessionHandl
                 out,
                 live: None,
                 record: None,
+                playing: flag,
             };
             let hello = ServerMsg::Hello {
                 session: slot.id,
@@ -131,7 +149,7 @@ pub fn spawn(slot: Slot, out: Sender<ServerMsg>) -> std::io::Result<SessionHandl
             }
             drop(slot);
         })?;
-    Ok(SessionHandle { inbox: tx })
+    Ok(SessionHandle { inbox: tx, playing })
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -159,6 +177,8 @@ struct Live {
     status: Status,
     target: Option<[f64; 2]>,
     target_seq: u64,
+    /// When the session took pointer message `target_seq`.
+    target_at: Option<Instant>,
     actions: Vec<[f64; 2]>,
     controller: Option<ControllerRun>,
     next_tick: Option<Instant>,
@@ -181,6 +201,8 @@ struct Session {
     out: Sender<ServerMsg>,
     live: Option<Live>,
     record: Option<Target>,
+    /// Set while the live episode is in Play mode ([`SessionHandle::takes_pointer`]).
+    playing: Arc<AtomicBool>,
 }
 
 /// Set when the page is gone: the session ends.
@@ -261,6 +283,7 @@ impl Session {
         settings.speed = speed_for(settings.embodiment, settings.speed);
         // The same world again (restart, next seed) is reset, not rebuilt: an arm's MuJoCo
         // model takes a while to build.
+        self.playing.store(false, Ordering::SeqCst);
         let reuse = self.live.take().filter(|l| {
             let (a, b) = (&l.settings, &settings);
             (a.task, a.world, a.embodiment) == (b.task, b.world, b.embodiment)
@@ -288,6 +311,7 @@ impl Session {
             status: Status::Waiting,
             target: None,
             target_seq: 0,
+            target_at: None,
             actions: Vec::new(),
             controller: None,
             next_tick: None,
@@ -310,20 +334,24 @@ impl Session {
                 Err(o) => failed = Some(o),
             }
         }
+        self.playing
+            .store(live.settings.mode == Mode::Play, Ordering::SeqCst);
         self.live = Some(live);
-        self.frame(None, None, true)?;
+        self.frame(None, None, None, true)?;
         match failed {
             Some(o) => self.end(o),
             None => Ok(()),
         }
     }
 
-    /// Sends the state; `camera` is the frame a vision controller saw. An arm's frames go
-    /// with it when `force`d or at most every [`ARM_FRAME_INTERVAL_MS`].
+    /// Sends the state; `camera` is the frame a vision controller saw, `stepped` when and
+    /// how long the step that made this state took. An arm's frames go with it when
+    /// `force`d or at most every [`ARM_FRAME_INTERVAL_MS`].
     fn frame(
         &mut self,
         action: Option<[f64; 2]>,
         camera: Option<Rgb8Image>,
+        stepped: Option<Stepped>,
         force: bool,
     ) -> Result<(), Gone> {
         let Some(l) = self.live.as_mut() else {
@@ -331,12 +359,30 @@ impl Session {
         };
         let arm = l.settings.embodiment != Embodiment::Planar;
         let now = Instant::now();
-        let (view, camera) = if arm && (force || frames_due(l.last_frames, now)) {
+        let (view, camera, timing) = if arm && (force || frames_due(l.last_frames, now)) {
             l.last_frames = Some(now);
+            let t = Instant::now();
+            let view = l.env.figure_frame(VIEW_PX);
+            let view_ms = ms_since(t);
+            let t = Instant::now();
             let camera = camera.unwrap_or_else(|| l.env.observation_frame(CAMERA_SIZE_PX));
-            (view_url(&mut l.env, VIEW_PX), png_data_url(&camera))
+            let camera_ms = ms_since(t);
+            let t = Instant::now();
+            let urls = (rgb_data_url(&view), png_data_url(&camera));
+            let timing = FrameTiming {
+                wait_ms: stepped
+                    .zip(l.target_at)
+                    .map(|(s, p)| ms_between(p, s.started)),
+                step_ms: stepped.map(|s| s.step_ms),
+                view_ms,
+                camera_ms,
+                encode_ms: ms_since(t),
+                // The frame is queued right after.
+                pointer_to_queued_ms: l.target_at.map(ms_since),
+            };
+            (urls.0, urls.1, Some(timing))
         } else {
-            (None, camera.and_then(|f| png_data_url(&f)))
+            (None, camera.and_then(|f| png_data_url(&f)), None)
         };
         let msg = ServerMsg::Frame(FrameMsg {
             step: l.env.steps(),
@@ -348,6 +394,7 @@ impl Session {
             seq: l.target_seq,
             camera,
             view,
+            timing,
         });
         self.send_frame(msg)
     }
@@ -359,10 +406,10 @@ impl Session {
         if l.settings.mode != Mode::Play {
             return Ok(());
         }
-        let [x0, y0, x1, y1] = pushbench_sim::env::ARENA;
-        let target = [x.clamp(x0, x1), y.clamp(y0, y1)];
+        let target = pointer_target(x, y);
         l.target = Some(target);
         l.target_seq = seq;
+        l.target_at = Some(Instant::now());
         let mut engaged = false;
         if l.status == Status::Waiting {
             let a = l.env.obs();
@@ -372,12 +419,9 @@ impl Session {
                 engaged = true;
             }
         }
-        self.send_frame(ServerMsg::Target {
-            seq,
-            action: target,
-        })?;
+        // The socket acknowledged the target when it queued the message.
         if engaged {
-            self.frame(None, None, false)
+            self.frame(None, None, None, false)
         } else {
             Ok(())
         }
@@ -398,7 +442,7 @@ impl Session {
             }
             _ => return Ok(()),
         }
-        self.frame(None, None, true)
+        self.frame(None, None, None, true)
     }
 
     fn tick(&mut self) -> Result<(), Gone> {
@@ -419,6 +463,7 @@ impl Session {
                 (l.target.unwrap_or([a[0], a[1]]), None)
             }
         };
+        let started = Instant::now();
         let step = match step_world(&mut l.env, action) {
             Ok(s) => s,
             Err(f) => return self.end(Ending::Failed(f)),
@@ -432,7 +477,11 @@ impl Session {
         if let Some(o) = &ending {
             l.status = Status::Ended(o.clone());
         }
-        self.frame(Some(action), camera, ending.is_some())?;
+        let stepped = Stepped {
+            started,
+            step_ms: ms_since(started),
+        };
+        self.frame(Some(action), camera, Some(stepped), ending.is_some())?;
         match ending {
             Some(o) => self.end(o),
             None => Ok(()),
@@ -450,7 +499,7 @@ impl Session {
         l.controller = None;
         let recorded = self.submit(&outcome);
         if !stepped_frame_said_it {
-            self.frame(None, None, true)?;
+            self.frame(None, None, None, true)?;
         }
         let l = self.live.as_ref().expect("checked above");
         self.send(ServerMsg::EpisodeEnd(EpisodeEnd {
@@ -527,6 +576,23 @@ impl Session {
             }
         }
     }
+}
+
+/// When a step started and how long it took.
+#[derive(Debug, Clone, Copy)]
+struct Stepped {
+    started: Instant,
+    step_ms: f64,
+}
+
+/// Wall time since `t`, ms.
+fn ms_since(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+/// Wall time from `a` to `b` (0 if `b` is earlier), ms.
+fn ms_between(a: Instant, b: Instant) -> f64 {
+    b.saturating_duration_since(a).as_secs_f64() * 1e3
 }
 
 /// Whether an arm's frames are due at `now`, the last pair having gone at `last`: at most

@@ -4,8 +4,9 @@
 //! `max_sessions`). Text messages are checked here — size (over `max_message_bytes`: an error
 //! frame; over [`HARD_MESSAGE_BYTES`] the transport closes the socket without buffering
 //! it), rate (a token bucket per socket), JSON shape — and anything refused gets an error
-//! frame while the session goes on. Closing the socket drops the session's inbox, which
-//! ends its thread and frees its world.
+//! frame while the session goes on. A pointer message in Play is acknowledged here, as soon as
+//! the session has it queued ([`crate::session::SessionHandle::takes_pointer`]). Closing
+//! the socket drops the session's inbox, which ends its thread and frees its world.
 
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -19,7 +20,7 @@ use tokio::sync::mpsc;
 
 use crate::http::AppState;
 use crate::limits::TokenBucket;
-use crate::protocol::{ServerMsg, parse_client};
+use crate::protocol::{ClientMsg, ServerMsg, parse_client};
 use crate::session;
 
 /// Messages larger than this are never buffered: the socket is closed, bytes.
@@ -120,8 +121,21 @@ async fn run(app: Arc<AppState>, socket: WebSocket) {
         }
         match parse_client(text.as_str()) {
             Ok(m) => {
+                // A pointer in Play is acknowledged once queued: the session takes it before
+                // its next step, whatever it is busy with now.
+                let ack = match m {
+                    ClientMsg::Pointer { x, y, seq } if session.takes_pointer() => {
+                        Some(ServerMsg::Target {
+                            seq,
+                            action: session::pointer_target(x, y),
+                        })
+                    }
+                    _ => None,
+                };
                 if !session.send(m) {
                     refuse("the session is busy: message dropped".into());
+                } else if let Some(ack) = ack {
+                    let _ = out_tx.try_send(ack);
                 }
             }
             Err(e) => refuse(e),

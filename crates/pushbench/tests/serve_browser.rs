@@ -543,9 +543,16 @@ async fn play_record_watch_and_browse_in_a_real_browser() {
     for k in 1..=30 {
         let aim = [tip[0] + 2.0 * k as f64, tip[1] - 1.5 * k as f64];
         page.move_mouse(on_table(aim)).await.unwrap();
-        let t = wait_for(&page, "__pb.target", "the target").await;
         tokio::time::sleep(Duration::from_millis(60)).await;
         if k == 30 {
+            // The target the server acknowledged for the last pointer message the page sent
+            // (an earlier message's acknowledgement may still be the latest one shown).
+            let t = wait_for(
+                &page,
+                "__pb.seq > 0 && __pb.targetSeq === __pb.seq && __pb.target",
+                "the last pointer's target",
+            )
+            .await;
             let t: [f64; 2] = serde_json::from_value(t).unwrap();
             let at: [f64; 2] =
                 serde_json::from_value(wait_for(&page, "window.__pbPointer", "the pointer").await)
@@ -565,10 +572,42 @@ async fn play_record_watch_and_browse_in_a_real_browser() {
     .await;
     wait_for(&page, "__pb.frame.step >= 10", "ten Franka steps").await;
     screenshot(&page, "play-franka.png").await;
-    let mut view_lat: Vec<f64> =
-        serde_json::from_value(js(&page, "__pb.latency.view").await).unwrap();
+    let lat = js(&page, "__pb.latency").await;
+    let mut arm_target: Vec<f64> = serde_json::from_value(lat["target"].clone()).unwrap();
+    let mut view_lat: Vec<f64> = serde_json::from_value(lat["view"].clone()).unwrap();
+    assert!(!arm_target.is_empty());
+    // Each arm frame's stages (the server's and the page's): their medians and 95th
+    // percentiles, over the frames that answered a pointer message.
+    let stages: Vec<serde_json::Map<String, Value>> =
+        serde_json::from_value(lat["stages"].clone()).unwrap();
+    let mut by_stage = serde_json::Map::new();
+    for name in [
+        "total",
+        "wait",
+        "step",
+        "render_view",
+        "render_camera",
+        "encode",
+        "socket",
+        "parse",
+        "decode",
+        "draw",
+    ] {
+        let mut v: Vec<f64> = stages
+            .iter()
+            .filter_map(|s| s.get(name).and_then(Value::as_f64))
+            .collect();
+        if !v.is_empty() {
+            by_stage.insert(
+                name.into(),
+                serde_json::json!({"n": v.len(), "p50": percentile(&mut v, 0.5), "p95": percentile(&mut v, 0.95)}),
+            );
+        }
+    }
     let arm = serde_json::json!({
+        "pointer_to_drawn_target_ms": {"n": arm_target.len(), "p50": percentile(&mut arm_target, 0.5), "p95": percentile(&mut arm_target, 0.95), "max": percentile(&mut arm_target, 1.0)},
         "pointer_to_drawn_arm_frame_ms": {"n": view_lat.len(), "p50": percentile(&mut view_lat, 0.5), "p95": percentile(&mut view_lat, 0.95), "max": percentile(&mut view_lat, 1.0)},
+        "arm_frame_stages_ms": by_stage,
     });
     println!("arm latency: {arm}");
     std::fs::write(out_dir().join("latency_arm.json"), arm.to_string()).unwrap();

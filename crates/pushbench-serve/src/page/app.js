@@ -6,8 +6,8 @@
   // State the end-to-end test reads (window.__pb); the page itself uses it too.
   const pb = {
     ready: false, info: null, scene: null, settings: null, frame: null, end: null,
-    record: null, errors: [], frames: [], target: null,
-    latency: { target: [], physics: [], view: [] }, replay: null, views: 0,
+    record: null, errors: [], frames: [], target: null, seq: 0, targetSeq: 0,
+    latency: { target: [], physics: [], view: [], stages: [] }, replay: null, views: 0,
   };
   window.__pb = pb;
 
@@ -90,21 +90,65 @@
   }
   // The latest decoded arena view of the live episode, and the pointer seq it answered.
   let armView = null;
-  function showView(url, seq, acted) {
-    const img = new Image();
-    img.onload = () => {
+  // `at`: when its message arrived and was parsed (performance.now()); `timing`: the
+  // server's stages of it.
+  const RGB_URL = "data:image/x-rgb8;base64,";
+  function fromBase64(b64) {
+    if (Uint8Array.fromBase64) return Uint8Array.fromBase64(b64);
+    const s = atob(b64), out = new Uint8Array(s.length);
+    for (let i = 0; i < s.length; i++) out[i] = s.charCodeAt(i);
+    return out;
+  }
+  let viewCanvas = null;
+  function showView(url, seq, acted, at, timing) {
+    const loaded = (img) => {
       armView = img;
       pb.views += 1;
       // Pointer → drawn frame: the first view of a step that acted on this pointer message.
       if (acted && seq && seq !== drawnViewSeq && sentAt.has(seq)) {
         drawnViewSeq = seq;
-        pendingViewLatency = sentAt.get(seq);
+        const t0 = sentAt.get(seq);
+        pendingView = { t0, at, loaded: performance.now(), timing };
       }
       scheduleDraw();
     };
+    if (url.startsWith(RGB_URL)) {
+      // The live view comes raw (RGB rows): copied onto a canvas now, no image decoder.
+      const n = pb.scene.view.view_px;
+      const rgb = fromBase64(url.slice(RGB_URL.length));
+      if (rgb.length !== 3 * n * n) return;
+      if (!viewCanvas || viewCanvas.width !== n) {
+        viewCanvas = document.createElement("canvas"); viewCanvas.width = n; viewCanvas.height = n;
+      }
+      const ctx = viewCanvas.getContext("2d");
+      const im = ctx.createImageData(n, n);
+      // RGBA pixels as little-endian words: 0xAABBGGRR.
+      const px = new Uint32Array(im.data.buffer);
+      for (let i = 0, j = 0; i < px.length; i++, j += 3) {
+        px[i] = 0xff000000 | (rgb[j + 2] << 16) | (rgb[j + 1] << 8) | rgb[j];
+      }
+      ctx.putImageData(im, 0, 0);
+      loaded(viewCanvas);
+      return;
+    }
+    const img = new Image();
+    img.onload = () => loaded(img);
     img.src = url;
   }
-  let drawnViewSeq = 0, pendingViewLatency = null;
+  let drawnViewSeq = 0, pendingView = null;
+  // One arm frame's stages, ms: the server's, then the socket both ways (pointer in, frame
+  // out, as the page's clock sees it less the server's share), JSON parsing, the image
+  // decode and the wait for the animation frame that draws it.
+  function viewStages(v, drawn) {
+    const s = v.timing || {};
+    const toArrival = v.at.recv - v.t0;
+    return {
+      total: drawn - v.t0, wait: s.wait_ms, step: s.step_ms, render_view: s.view_ms,
+      render_camera: s.camera_ms, encode: s.encode_ms,
+      socket: s.pointer_to_queued_ms == null ? null : toArrival - s.pointer_to_queued_ms,
+      parse: v.at.parsed - v.at.recv, decode: v.loaded - v.at.parsed, draw: drawn - v.loaded,
+    };
+  }
   // Draws an arm: the view image, then the action target through H.
   function drawArm(canvas, scene, obs, action, opts) {
     fitCanvas(canvas);
@@ -156,7 +200,11 @@
       const action = tab === "play" && pb.target ? pb.target : f.action;
       draw($("arena"), pb.scene, f.obs, action, { grab: waiting && pb.info ? pb.info.grab_radius_px : 0, image: armView });
       const now = performance.now();
-      if (pendingViewLatency !== null) { pushBounded(pb.latency.view, now - pendingViewLatency); pendingViewLatency = null; }
+      if (pendingView !== null) {
+        pushBounded(pb.latency.view, now - pendingView.t0);
+        pushBounded(pb.latency.stages, viewStages(pendingView, now));
+        pendingView = null;
+      }
       // Pointer → drawn: the target the server acknowledged, and the state that used it.
       if (ackSeq && sentAt.has(ackSeq)) {
         pushBounded(pb.latency.target, now - sentAt.get(ackSeq));
@@ -170,7 +218,7 @@
   }
   function pushBounded(a, v) { a.push(v); if (a.length > 5000) a.shift(); }
 
-  function showFrame(f) {
+  function showFrame(f, at) {
     pb.frame = f;
     pb.frames.push({ step: f.step, obs: f.obs, action: f.action, coverage: f.coverage, pushes: f.pushes, status: f.status });
     if (pb.frames.length > 4000) pb.frames.shift();
@@ -182,12 +230,14 @@
     $("hint").textContent = f.status === "waiting" ? "Move the pointer onto the blue pusher to start; it then follows the pointer at 10 Hz." : "";
     $("pause").textContent = f.status === "paused" ? "Resume" : "Pause";
     if (f.camera) { $("camera").src = f.camera; $("camera-box").hidden = false; }
-    if (f.view) showView(f.view, f.seq, !!f.action);
+    if (f.view) showView(f.view, f.seq, !!f.action, at, f.timing);
     scheduleDraw();
   }
 
   function showScene(msg) {
     pb.scene = msg.scene; pb.settings = msg.settings; pb.end = null; pb.frames = []; pb.target = null;
+    // Latencies are the episode's own.
+    for (const k of Object.keys(pb.latency)) pb.latency[k] = [];
     $("banner").hidden = true;
     const s = msg.scene;
     $("max-steps").textContent = String(s.max_steps);
@@ -235,13 +285,15 @@
   }
 
   function onMessage(ev) {
+    const recv = performance.now();
     let m;
     try { m = JSON.parse(ev.data); } catch (_) { return; }
+    const at = { recv, parsed: performance.now() };
     switch (m.type) {
       case "hello": break;
       case "scene": showScene(m); break;
-      case "frame": showFrame(m); break;
-      case "target": pb.target = m.action; ackSeq = m.seq; scheduleDraw(); break;
+      case "frame": showFrame(m, at); break;
+      case "target": pb.target = m.action; pb.targetSeq = m.seq; ackSeq = m.seq; scheduleDraw(); break;
       case "episode_end": showEnd(m); break;
       case "record": showRecord(m); break;
       case "error":
@@ -313,6 +365,7 @@
     e.preventDefault();
     const [x, y] = worldPoint($("arena"), e);
     seq += 1;
+    pb.seq = seq;
     sentAt.set(seq, e.timeStamp || performance.now());
     if (sentAt.size > 2000) sentAt.delete(sentAt.keys().next().value);
     send({ type: "pointer", x, y, seq });
