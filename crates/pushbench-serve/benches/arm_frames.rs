@@ -1,6 +1,6 @@
 //! Costs of an arm's live frame, stage by stage: the arm step, the overview view's and the
-//! camera's rendering, and each lossless encoding the page could take (PNG at each filter
-//! and compression, raw RGB in base64 — what the live view uses), with sizes. Prints a
+//! camera's rendering, and each lossless encoding the page could take (raw RGB in base64,
+//! PNG at each filter and compression; the live frames use PNG Fast Sub), with sizes. Prints a
 //! table of means over a Franka Push-T episode driven toward moving targets (one thread).
 //! The browser's side (decode, draw) is measured by the browser test (docs/serve.md).
 //!
@@ -14,7 +14,7 @@ use image::ImageEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use pushbench_harness::{Embodiment, World, step_world};
 use pushbench_serve::episode::CAMERA_SIZE_PX;
-use pushbench_serve::view::{VIEW_PX, rgb_data_url};
+use pushbench_serve::view::{VIEW_PX, png_data_url};
 use pushbench_sim::env::{EnvConfig, Task};
 use pushbench_sim::render::Rgb8Image;
 
@@ -78,8 +78,8 @@ fn main() {
         cam_ms / n
     );
     let mut rows: Vec<(String, Encode)> = vec![(
-        "raw RGB, base64 (live view)".into(),
-        Box::new(|f| rgb_data_url(f).unwrap()),
+        "raw RGB, base64".into(),
+        Box::new(|f| base64::engine::general_purpose::STANDARD.encode(&f.data)),
     )];
     for (cname, c) in [
         ("Fast", CompressionType::Fast),
@@ -98,6 +98,10 @@ fn main() {
             ));
         }
     }
+    rows.push((
+        "the live frames' (PNG Fast Sub)".into(),
+        Box::new(|f| png_data_url(f).unwrap()),
+    ));
     for (name, encode) in &rows {
         let (tv, sv) = encoding(&views, encode.as_ref());
         let (tc, sc) = encoding(&cams, encode.as_ref());

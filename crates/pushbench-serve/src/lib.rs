@@ -33,6 +33,8 @@ pub mod view;
 pub mod ws;
 
 use std::net::SocketAddr;
+
+use axum::serve::ListenerExt;
 use std::sync::Arc;
 
 use thiserror::Error;
@@ -91,7 +93,12 @@ impl BoundServer {
     /// Serves until the task is dropped or the listener fails.
     pub async fn run(self) -> Result<(), ServeError> {
         let router = http::router(self.app.clone());
-        axum::serve(self.listener, router).await?;
+        // Small messages (a pointer's target) go out at once, not held back by Nagle's
+        // algorithm behind a frame still unacknowledged.
+        let listener = self.listener.tap_io(|tcp| {
+            let _ = tcp.set_nodelay(true);
+        });
+        axum::serve(listener, router).await?;
         Ok(())
     }
 }

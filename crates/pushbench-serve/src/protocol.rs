@@ -246,9 +246,8 @@ pub struct FrameMsg {
     /// A camera frame, a PNG data URL: the one a vision controller saw (Watch), and for an
     /// arm the calibrated 96 × 96 camera's with every view.
     pub camera: Option<String>,
-    /// An arm's arena view, the overview camera's frame ([`crate::view::VIEW_PX`] px), a raw
-    /// RGB data URL ([`crate::view::RGB_URL_PREFIX`]); None for the planar world (drawn from
-    /// `obs`) and between an arm's frames.
+    /// An arm's arena view, the overview camera's frame ([`crate::view::VIEW_PX`] px), a PNG
+    /// data URL; None for the planar world (drawn from `obs`) and between an arm's frames.
     pub view: Option<String>,
     /// Where the server's time went for a frame that carries a view (None otherwise): the
     /// page adds its own stages and the browser test reports them (docs/serve.md, Latency).
@@ -267,8 +266,7 @@ pub struct FrameTiming {
     pub view_ms: f64,
     /// Rendering the calibrated camera.
     pub camera_ms: f64,
-    /// Encoding both frames into their data URLs (the view's raw bytes in base64, the
-    /// camera's PNG).
+    /// Encoding both frames (PNG, base64 data URLs).
     pub encode_ms: f64,
     /// From the session taking the pointer message `seq` to this frame being queued for the
     /// socket (None before any pointer message).

@@ -30,7 +30,7 @@ use crate::protocol::{
 };
 use crate::recorder::{Keep, RecordStatus, RecordedEpisode, Recorder, Target};
 use crate::scene::Scene;
-use crate::view::{VIEW_PX, png_data_url, rgb_data_url};
+use crate::view::{VIEW_PX, png_data_url};
 
 /// Distance from the pusher within which the pointer takes it over, px (gym_pusht's 30).
 pub const GRAB_RADIUS_PX: f64 = 30.0;
@@ -368,7 +368,7 @@ impl Session {
             let camera = camera.unwrap_or_else(|| l.env.observation_frame(CAMERA_SIZE_PX));
             let camera_ms = ms_since(t);
             let t = Instant::now();
-            let urls = (rgb_data_url(&view), png_data_url(&camera));
+            let urls = (png_data_url(&view), png_data_url(&camera));
             let timing = FrameTiming {
                 wait_ms: stepped
                     .zip(l.target_at)

@@ -5,9 +5,10 @@
 //! camera's map from the table to its image, so the page turns the pointer on the picture
 //! into the planar action target (px), as in the planar task.
 //!
-//! The live arena view goes raw ([`rgb_data_url`]): the page copies its bytes onto a canvas
-//! at once, where a PNG waited ~15 ms for the browser's image decoder (docs/serve.md,
-//! Latency); the small camera frame and Browse's replay frames stay PNG.
+//! PNG it is, for the live view too: fast compression encodes a 320² view in ~0.3 ms to
+//! ~25 KB, and the browser decodes it off its main thread within the wait for the next
+//! animation frame; raw RGB (300 KB in base64) drew no sooner (docs/serve.md, Latency;
+//! `benches/arm_frames.rs`).
 //!
 //! The planar world is drawn by the page from state ([`crate::scene`]); only the arms need
 //! pictures, since a canvas drawing of the plane cannot show an arm.
@@ -23,16 +24,16 @@ use serde::Serialize;
 
 use crate::episode::CAMERA_SIZE_PX;
 
-/// Side of the live arena view (the overview camera), px: 320² RGB is 300 KB raw (400 KB in
-/// base64; a PNG would be ~25 KB), at most 12.5 a second.
+/// Side of the live arena view (the overview camera), px: 320² RGB is 300 KB raw, a PNG of
+/// ~15–40 KB (the scene is mostly flat colour), at most 12.5 a second.
 pub const VIEW_PX: usize = 320;
 /// Side of a Browse replay's frames, px (one per replayed state, up to
 /// [`MAX_REPLAY_FRAMES`]).
 pub const REPLAY_VIEW_PX: usize = 192;
 /// Most frames a Browse replay of an arm carries; longer episodes are sampled evenly.
 pub const MAX_REPLAY_FRAMES: usize = 120;
-/// Largest data URL sent for one frame, bytes (a frame over it is not sent: the page keeps
-/// the previous one). 320² RGB stored raw is 307 KB; base64 makes 4/3 of that.
+/// Largest PNG data URL sent for one frame, bytes (a frame over it is not sent: the page
+/// keeps the previous one). 320² RGB stored raw is 307 KB; base64 makes 4/3 of that.
 pub const MAX_FRAME_URL_BYTES: usize = 512 * 1024;
 
 /// The overview camera of an arms scene as the page needs it.
@@ -96,20 +97,7 @@ pub fn apply(h: &[[f64; 3]; 3], p: [f64; 2]) -> [f64; 2] {
     [r[0] / r[2], r[1] / r[2]]
 }
 
-/// The prefix of a raw frame's data URL: the image's RGB bytes, row after row, in base64
-/// (its size is the scene's; the live view is [`VIEW_PX`] square).
-pub const RGB_URL_PREFIX: &str = "data:image/x-rgb8;base64,";
-
-/// A frame's raw RGB bytes as a data URL ([`RGB_URL_PREFIX`]), None when it exceeds
-/// [`MAX_FRAME_URL_BYTES`]: no encoding on the server, no image decoder on the page.
-pub fn rgb_data_url(img: &Rgb8Image) -> Option<String> {
-    let mut url = String::with_capacity(RGB_URL_PREFIX.len() + img.data.len().div_ceil(3) * 4);
-    url.push_str(RGB_URL_PREFIX);
-    base64::engine::general_purpose::STANDARD.encode_string(&img.data, &mut url);
-    (url.len() <= MAX_FRAME_URL_BYTES).then_some(url)
-}
-
-/// A frame as a PNG data URL (fast compression: a live frame is encoded in ~1–3 ms), None
+/// A frame as a PNG data URL (fast compression: a live view is encoded in ~0.3 ms), None
 /// when it cannot be encoded or exceeds [`MAX_FRAME_URL_BYTES`].
 pub fn png_data_url(img: &Rgb8Image) -> Option<String> {
     let mut png = Vec::new();
@@ -153,37 +141,13 @@ mod tests {
         }
     }
 
-    /// A 3 × 2 frame of distinct bytes.
-    fn small_frame() -> Rgb8Image {
-        Rgb8Image {
+    #[test]
+    fn frames_become_png_data_urls_that_decode_to_the_frame() {
+        let img = Rgb8Image {
             width: 3,
             height: 2,
             data: (0..18).map(|i| (i * 13) as u8).collect(),
-        }
-    }
-
-    #[test]
-    fn raw_frames_carry_the_frames_bytes_within_the_bound() {
-        let img = small_frame();
-        let url = rgb_data_url(&img).unwrap();
-        let b64 = url.strip_prefix(RGB_URL_PREFIX).unwrap();
-        let back = base64::engine::general_purpose::STANDARD
-            .decode(b64)
-            .unwrap();
-        assert_eq!(back, img.data);
-        // The live view fits; a frame over the bound is not sent.
-        let side = |px: usize| Rgb8Image {
-            width: px,
-            height: px,
-            data: vec![7; px * px * 3],
         };
-        assert!(rgb_data_url(&side(VIEW_PX)).is_some());
-        assert!(rgb_data_url(&side(400)).is_none());
-    }
-
-    #[test]
-    fn frames_become_png_data_urls_that_decode_to_the_frame() {
-        let img = small_frame();
         let url = png_data_url(&img).unwrap();
         let b64 = url.strip_prefix("data:image/png;base64,").unwrap();
         let png = base64::engine::general_purpose::STANDARD

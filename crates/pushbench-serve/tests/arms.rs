@@ -13,7 +13,7 @@ use pushbench_harness::run_folder::{csv_text, final_states, rows};
 use pushbench_harness::{
     Embodiment, EpisodeKey, EpisodeOptions, Failure, World, run_episode, step_world,
 };
-use pushbench_serve::view::{REPLAY_VIEW_PX, RGB_URL_PREFIX, VIEW_PX};
+use pushbench_serve::view::{REPLAY_VIEW_PX, VIEW_PX};
 use pushbench_sim::env::{EnvConfig, Task};
 use serde_json::{Value, json};
 
@@ -26,18 +26,6 @@ fn decode(url: &Value) -> (u32, u32, Vec<u8>) {
         .unwrap();
     let img = image::load_from_memory(&png).unwrap().to_rgb8();
     (img.width(), img.height(), img.into_raw())
-}
-
-/// Decodes a live arena view (a raw RGB data URL) into its RGB bytes, checking they are a
-/// [`VIEW_PX`] square's.
-fn decode_view(url: &Value) -> Vec<u8> {
-    let url = url.as_str().expect("a data URL");
-    let b64 = url.strip_prefix(RGB_URL_PREFIX).expect("a raw RGB frame");
-    let rgb = base64::engine::general_purpose::STANDARD
-        .decode(b64)
-        .unwrap();
-    assert_eq!(rgb.len(), VIEW_PX * VIEW_PX * 3);
-    rgb
 }
 
 /// The harness's world of `embodiment` for Push-T, reset with `seed`: the truth a session
@@ -75,7 +63,8 @@ fn playing_a_franka_steps_the_harness_world_and_streams_its_frames() {
         );
         let obs = obs_of(&f0["obs"]);
         assert_eq!(obs, truth.obs());
-        let view = decode_view(&f0["view"]);
+        let (w, h, view) = decode(&f0["view"]);
+        assert_eq!((w, h), (VIEW_PX as u32, VIEW_PX as u32));
         assert_eq!(view, truth.figure_frame(VIEW_PX).data);
         let (w, h, camera) = decode(&f0["camera"]);
         assert_eq!((w, h), (96, 96));
@@ -119,10 +108,7 @@ fn playing_a_franka_steps_the_harness_world_and_streams_its_frames() {
         let (paused, _) = ws_until(&mut ws, "frame").await;
         assert_eq!(paused["status"], "paused");
         assert_eq!(obs_of(&paused["obs"]), obs_of(&last["obs"]));
-        assert_eq!(
-            decode_view(&paused["view"]),
-            truth.figure_frame(VIEW_PX).data
-        );
+        assert_eq!(decode(&paused["view"]).2, truth.figure_frame(VIEW_PX).data);
         assert_eq!(server.state.sessions.active(), 1);
         // Closing the tab frees its world.
         ws.close(None).await.unwrap();
@@ -185,7 +171,7 @@ fn watching_a_ur5e_ends_where_the_harness_episode_ends() {
             frames.len()
         );
         assert!(last["view"].is_string());
-        decode_view(&last["view"]);
+        assert_eq!(decode(&last["view"]).0, VIEW_PX as u32);
         assert_eq!(decode(&last["camera"]).0, 96);
         // The recording replayed the actions in the UR5e's world and ended as live.
         assert_eq!(end["recorded"], "writing");

@@ -90,49 +90,22 @@
   }
   // The latest decoded arena view of the live episode, and the pointer seq it answered.
   let armView = null;
+  // A view counts as shown (pb.views) once an animation frame has drawn it.
+  let viewToCount = false;
   // `at`: when its message arrived and was parsed (performance.now()); `timing`: the
   // server's stages of it.
-  const RGB_URL = "data:image/x-rgb8;base64,";
-  function fromBase64(b64) {
-    if (Uint8Array.fromBase64) return Uint8Array.fromBase64(b64);
-    const s = atob(b64), out = new Uint8Array(s.length);
-    for (let i = 0; i < s.length; i++) out[i] = s.charCodeAt(i);
-    return out;
-  }
-  let viewCanvas = null;
   function showView(url, seq, acted, at, timing) {
-    const loaded = (img) => {
+    const img = new Image();
+    img.onload = () => {
       armView = img;
-      pb.views += 1;
+      viewToCount = true;
       // Pointer → drawn frame: the first view of a step that acted on this pointer message.
       if (acted && seq && seq !== drawnViewSeq && sentAt.has(seq)) {
         drawnViewSeq = seq;
-        const t0 = sentAt.get(seq);
-        pendingView = { t0, at, loaded: performance.now(), timing };
+        pendingView = { t0: sentAt.get(seq), at, loaded: performance.now(), timing };
       }
       scheduleDraw();
     };
-    if (url.startsWith(RGB_URL)) {
-      // The live view comes raw (RGB rows): copied onto a canvas now, no image decoder.
-      const n = pb.scene.view.view_px;
-      const rgb = fromBase64(url.slice(RGB_URL.length));
-      if (rgb.length !== 3 * n * n) return;
-      if (!viewCanvas || viewCanvas.width !== n) {
-        viewCanvas = document.createElement("canvas"); viewCanvas.width = n; viewCanvas.height = n;
-      }
-      const ctx = viewCanvas.getContext("2d");
-      const im = ctx.createImageData(n, n);
-      // RGBA pixels as little-endian words: 0xAABBGGRR.
-      const px = new Uint32Array(im.data.buffer);
-      for (let i = 0, j = 0; i < px.length; i++, j += 3) {
-        px[i] = 0xff000000 | (rgb[j + 2] << 16) | (rgb[j + 1] << 8) | rgb[j];
-      }
-      ctx.putImageData(im, 0, 0);
-      loaded(viewCanvas);
-      return;
-    }
-    const img = new Image();
-    img.onload = () => loaded(img);
     img.src = url;
   }
   let drawnViewSeq = 0, pendingView = null;
@@ -199,6 +172,7 @@
       const waiting = f.status === "waiting";
       const action = tab === "play" && pb.target ? pb.target : f.action;
       draw($("arena"), pb.scene, f.obs, action, { grab: waiting && pb.info ? pb.info.grab_radius_px : 0, image: armView });
+      if (viewToCount && armView) { pb.views += 1; viewToCount = false; }
       const now = performance.now();
       if (pendingView !== null) {
         pushBounded(pb.latency.view, now - pendingView.t0);
