@@ -162,6 +162,40 @@ fn the_clock_runs_at_10_hz_once_the_pusher_is_grabbed() {
 }
 
 #[test]
+fn pointer_targets_are_acknowledged_in_play_only_clamped_to_the_arena() {
+    let server = start("targets", |_, _| {});
+    rt().block_on(async {
+        let mut ws = ws_connect(server.addr).await;
+        // Watch: a pointer is no action target, so nothing acknowledges it (the pong comes
+        // with no target before it).
+        ws_send(&mut ws, &json!({"type": "configure", "mode": "watch", "task": "push-t", "seed": 1, "controller": "hold"})).await;
+        ws_until(&mut ws, "scene").await;
+        ws_send(&mut ws, &json!({"type": "pointer", "x": 100.0, "y": 100.0, "seq": 1})).await;
+        ws_send(&mut ws, &json!({"type": "ping", "t": 1.0})).await;
+        let (_, before) = ws_until(&mut ws, "pong").await;
+        assert!(before.iter().all(|m| m["type"] != "target"), "{before:?}");
+        // Play: every pointer message is acknowledged, in order, at the arena's edge when
+        // off it, and the next step goes toward the acknowledged target.
+        ws_send(&mut ws, &json!({"type": "configure", "mode": "play", "task": "push-t", "seed": 1})).await;
+        let (f0, _) = ws_until(&mut ws, "frame").await;
+        let a = obs_of(&f0["obs"]);
+        ws_send(&mut ws, &json!({"type": "pointer", "x": -50.0, "y": 900.0, "seq": 2})).await;
+        let (t, _) = ws_until(&mut ws, "target").await;
+        assert_eq!((t["seq"].as_u64(), t["action"].clone()), (Some(2), json!([0.0, 512.0])));
+        ws_send(&mut ws, &json!({"type": "pointer", "x": a[0], "y": a[1], "seq": 3})).await;
+        let (t, _) = ws_until(&mut ws, "target").await;
+        assert_eq!((t["seq"].as_u64(), t["action"].clone()), (Some(3), json!([a[0], a[1]])));
+        let f = loop {
+            let (f, _) = ws_until(&mut ws, "frame").await;
+            if f["action"].is_array() {
+                break f;
+            }
+        };
+        assert_eq!((f["seq"].as_u64(), f["action"].clone()), (Some(3), json!([a[0], a[1]])));
+    });
+}
+
+#[test]
 fn recording_appends_across_sessions_in_every_format() {
     // The datasets outlive both servers (each removes its own scratch folder).
     let root = scratch("record-root");
