@@ -6,7 +6,8 @@
 //! shortcuts and touch work, a vision controller is watched, an `eval --out` run is browsed
 //! and every episode's replay is checked against the run, and a Franka is played (its frames
 //! from the world's renderer drawn, the pointer mapped onto its table). Screenshots and the
-//! measured pointer-to-drawn-frame latencies go to `target/serve-e2e/`.
+//! measured pointer-to-drawn latencies (planar and Franka targets, steps, arm frames and an
+//! arm frame's stages) go to `target/serve-e2e/`.
 
 mod common;
 
