@@ -53,12 +53,14 @@ fn build_from_source(src_dir: &Path, header: &Path) {
     for s in &sources {
         println!("cargo:rerun-if-changed={}", s.display());
     }
+    let (unity, rest) = unity_source(&sources);
     let mut build = cc::Build::new();
     build
-        .files(&sources)
+        .file(unity)
+        .files(&rest)
         .include(src_dir.join("include"))
         .std("gnu99")
-        .opt_level(2)
+        .opt_level(3)
         .debug(false)
         .pic(true)
         .define("NDEBUG", None)
@@ -70,6 +72,59 @@ fn build_from_source(src_dir: &Path, header: &Path) {
     build.compile("chipmunk");
     println!("cargo:rustc-link-lib=dylib=m");
     println!("cargo:rustc-link-lib=dylib=pthread");
+}
+
+/// Chipmunk's files on the stepping path (space, bodies, shapes, collision, arbiters, the
+/// bounding-box tree and hash set): compiled as one translation unit so the compiler can inline
+/// across them (`cpBodyGetType`, `cpShapeCacheBB`, the arbiter's body updates…), which a
+/// file-by-file build cannot. The joints and the unused spatial indices define static helpers of
+/// the same names (`preStep`, `klass`…), so they stay separate files.
+const UNITY_FILES: [&str; 15] = [
+    "chipmunk.c",
+    "cpArbiter.c",
+    "cpArray.c",
+    "cpBBTree.c",
+    "cpBody.c",
+    "cpCollision.c",
+    "cpHashSet.c",
+    "cpPolyShape.c",
+    "cpShape.c",
+    "cpSpace.c",
+    "cpSpaceComponent.c",
+    "cpSpaceDebug.c",
+    "cpSpaceQuery.c",
+    "cpSpaceStep.c",
+    "cpSpatialIndex.c",
+];
+
+/// Writes `OUT_DIR/chipmunk_unity.c`, which includes the [`UNITY_FILES`] among `sources`, and
+/// returns it with the sources it does not include.
+///
+/// Inlining changes only code generation: without `-ffast-math` and with x86-64's SSE2 (no fused
+/// multiply-add) every floating-point operation is still the same IEEE operation in the same
+/// order, so results stay bit-identical to Debian's `libchipmunk`.
+fn unity_source(sources: &[PathBuf]) -> (PathBuf, Vec<PathBuf>) {
+    let (unity, rest): (Vec<&PathBuf>, Vec<&PathBuf>) = sources.iter().partition(|p| {
+        p.file_name()
+            .and_then(|n| n.to_str())
+            .is_some_and(|n| UNITY_FILES.contains(&n))
+    });
+    assert_eq!(
+        unity.len(),
+        UNITY_FILES.len(),
+        "Chipmunk's src/ lacks some of {UNITY_FILES:?}: rerun scripts/install-deps.sh"
+    );
+    let manifest = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("set by cargo"));
+    let math = manifest.join("csrc/chipmunk_math.h");
+    println!("cargo:rerun-if-changed={}", math.display());
+    let text: String = std::iter::once(&math)
+        .chain(unity.iter().copied())
+        .map(|p| format!("#include \"{}\"\n", p.display()))
+        .collect();
+    let out =
+        PathBuf::from(std::env::var("OUT_DIR").expect("set by cargo")).join("chipmunk_unity.c");
+    std::fs::write(&out, text).unwrap_or_else(|e| panic!("cannot write {}: {e}", out.display()));
+    (out, rest.into_iter().cloned().collect())
 }
 
 /// `CP_VERSION_MAJOR.MINOR.RELEASE` as `chipmunk.h` defines them.
