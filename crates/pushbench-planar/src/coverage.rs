@@ -7,21 +7,42 @@
 //! polygon boolean operations.
 
 use crate::geometry::Point;
-use crate::polygon::{bounds, clip_convex, signed_area};
+use crate::polygon::{bounds, clip_convex_into, signed_area};
 
 /// Area of the overlap of two sets of convex pieces (each set interior-disjoint), px².
 pub fn overlap_area(a: &[Vec<Point>], b: &[Vec<Point>]) -> f64 {
-    let bb: Vec<[f64; 4]> = b.iter().map(|p| bounds(p)).collect();
+    overlap_area_with(a, b, &mut OverlapScratch::default())
+}
+
+/// The buffers [`overlap_area_with`] clips in, kept between calls so that a coverage
+/// computed every step allocates nothing once they have grown.
+#[derive(Debug, Clone, Default)]
+pub struct OverlapScratch {
+    bounds: Vec<[f64; 4]>,
+    clipped: Vec<Point>,
+    pass: Vec<Point>,
+}
+
+/// [`overlap_area`] in `scratch`'s buffers: the same arithmetic in the same order, so the
+/// same bits.
+pub fn overlap_area_with(a: &[Vec<Point>], b: &[Vec<Point>], scratch: &mut OverlapScratch) -> f64 {
+    let OverlapScratch {
+        bounds: bb,
+        clipped,
+        pass,
+    } = scratch;
+    bb.clear();
+    bb.extend(b.iter().map(|p| bounds(p)));
     let mut area = 0.0;
     for pa in a {
         let ba = bounds(pa);
-        for (pb, bbox) in b.iter().zip(&bb) {
+        for (pb, bbox) in b.iter().zip(bb.iter()) {
             if ba[0] > bbox[2] || bbox[0] > ba[2] || ba[1] > bbox[3] || bbox[1] > ba[3] {
                 continue;
             }
-            let clipped = clip_convex(pa, pb);
+            clip_convex_into(pa, pb, clipped, pass);
             if clipped.len() >= 3 {
-                area += signed_area(&clipped).abs();
+                area += signed_area(clipped).abs();
             }
         }
     }

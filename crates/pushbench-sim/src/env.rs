@@ -13,7 +13,7 @@ use crate::render::{DrawOp, Layers, Renderer, Rgb8Image, light_color};
 use crate::rng::NumpyRng;
 use crate::world::World;
 use pushbench_planar::constants::{PUSHER_RADIUS_PX, WALLS};
-use pushbench_planar::coverage::{overlap_area, pieces_area};
+use pushbench_planar::coverage::{OverlapScratch, overlap_area, overlap_area_with, pieces_area};
 
 pub use crate::task::{DEFAULT_GOAL, Task};
 pub use pushbench_planar::constants::{ARENA, WALL_INNER};
@@ -108,6 +108,11 @@ pub struct Env {
     coverage: f64,
     /// The block pose (bits) `coverage` was computed at.
     coverage_pose: Option<[u64; 3]>,
+    /// The block's pieces in world coordinates at `coverage_pose`, px (kept to reuse the
+    /// vectors: a step allocates nothing).
+    block_pieces: Vec<Vec<Point>>,
+    /// The clipping buffers of the coverage.
+    overlap: OverlapScratch,
     escaped: bool,
     /// How deep beyond a wall's inner face the footprint may be without counting as
     /// escaped, px: [`ESCAPE_TOLERANCE_PX`], or more while a seeded reset's own overlap
@@ -137,6 +142,8 @@ impl Env {
             last_action: None,
             coverage: 0.0,
             coverage_pose: None,
+            block_pieces: Vec::new(),
+            overlap: OverlapScratch::default(),
             escaped: false,
             wall_allowance_px: ESCAPE_TOLERANCE_PX,
             n_contacts: 0,
@@ -256,9 +263,11 @@ impl Env {
     fn refresh_coverage(&mut self) {
         let pose = self.world.block_pose().map(f64::to_bits);
         if self.coverage_pose != Some(pose) {
-            let pieces = self.world.block_world_pieces();
-            self.coverage = overlap_area(&self.goal_pieces, &pieces) / self.goal_area;
-            let depth = wall_penetration_px(&pieces);
+            self.world.block_world_pieces_into(&mut self.block_pieces);
+            let pieces = &self.block_pieces;
+            self.coverage =
+                overlap_area_with(&self.goal_pieces, pieces, &mut self.overlap) / self.goal_area;
+            let depth = wall_penetration_px(pieces);
             self.escaped |= depth > self.wall_allowance_px;
             self.wall_allowance_px = depth.clamp(ESCAPE_TOLERANCE_PX, self.wall_allowance_px);
             self.coverage_pose = Some(pose);

@@ -17,6 +17,27 @@ pub struct World {
     /// Piece vertices in body coordinates, in Chipmunk's hull order (what gym_pusht's
     /// `shape.get_vertices()` returns): used for coverage, keypoints and the goal drawing.
     piece_vertices: Vec<Vec<Point>>,
+    /// The bodies as Chipmunk left them after the last change (build, `set_state`, `step`).
+    bodies: Bodies,
+}
+
+/// What a step's observation, info and coverage read of the bodies, read from Chipmunk once
+/// per change instead of once per reader.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Bodies {
+    /// Pusher position (px) and velocity (px/s).
+    pusher: PusherState,
+    /// Block origin (px) and unwrapped angle (rad).
+    block_pose: [f64; 3],
+}
+
+impl Bodies {
+    fn read(physics: &PhysicsWorld) -> Bodies {
+        Bodies {
+            pusher: physics.pusher(),
+            block_pose: physics.block_pose(),
+        }
+    }
 }
 
 impl World {
@@ -41,6 +62,7 @@ impl World {
             .map(|&s| physics.space.poly_vertices(s))
             .collect();
         World {
+            bodies: Bodies::read(&physics),
             physics,
             piece_vertices,
         }
@@ -54,6 +76,7 @@ impl World {
         w.space.set_position(w.block, [state[2], state[3]]);
         w.space.set_angle(w.block, state[4]);
         w.space.step(w.pusher_model().dt_s());
+        self.bodies = Bodies::read(&self.physics);
     }
 
     /// One control step toward `target` (px): [`PhysicsWorld::step`] (the 10 PD substeps).
@@ -62,21 +85,22 @@ impl World {
     /// check, and a non-finite target makes the whole state non-finite.
     pub fn step(&mut self, target: Point) {
         self.physics.step(target);
+        self.bodies = Bodies::read(&self.physics);
     }
 
     /// Pusher position, px.
     pub fn agent_position(&self) -> Point {
-        self.physics.pusher().p
+        self.bodies.pusher.p
     }
 
     /// Pusher velocity, px/s.
     pub fn agent_velocity(&self) -> Point {
-        self.physics.pusher().v
+        self.bodies.pusher.v
     }
 
     /// Block pose `(x, y, θ)`: body origin (px) and unwrapped angle (rad).
     pub fn block_pose(&self) -> [f64; 3] {
-        self.physics.block_pose()
+        self.bodies.block_pose
     }
 
     /// Block velocity of its centre of gravity (px/s) and angular velocity (rad/s).
@@ -96,15 +120,19 @@ impl World {
 
     /// Piece vertices in world coordinates via `cpBodyLocalToWorld` (pymunk_to_shapely).
     pub fn block_world_pieces(&self) -> Vec<Vec<Point>> {
-        self.piece_vertices
-            .iter()
-            .map(|piece| {
-                piece
-                    .iter()
-                    .map(|&v| self.block_local_to_world(v))
-                    .collect()
-            })
-            .collect()
+        let mut pieces = Vec::new();
+        self.block_world_pieces_into(&mut pieces);
+        pieces
+    }
+
+    /// [`World::block_world_pieces`] into `out`, reusing its vectors (no allocation once
+    /// they have the pieces' sizes).
+    pub fn block_world_pieces_into(&self, out: &mut Vec<Vec<Point>>) {
+        out.resize_with(self.piece_vertices.len(), Vec::new);
+        for (piece, world) in self.piece_vertices.iter().zip(out.iter_mut()) {
+            world.clear();
+            world.extend(piece.iter().map(|&v| self.block_local_to_world(v)));
+        }
     }
 
     /// The block's pieces placed at `goal` `[x px, y px, θ rad]` as gym_pusht places its goal

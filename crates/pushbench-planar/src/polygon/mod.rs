@@ -25,7 +25,7 @@ pub use area::{
     area_with_holes, bounds, centroid, centroid_with_holes, polar_moment_with_holes,
     polar_second_moment, signed_area,
 };
-pub use clip::clip_convex;
+pub use clip::{clip_convex, clip_convex_into};
 pub use decompose::convex_pieces;
 pub use hull::convex_hull;
 pub use ring::{edges, point_in_polygon, point_in_ring, with_negative_area, with_positive_area};
