@@ -4,14 +4,17 @@
 //! `scripts/install-deps.sh` unpacks the source (`apt-get source chipmunk`, Debian's patches
 //! applied) into `third_party/chipmunk` (git-ignored); `CHIPMUNK_SRC_DIR` points elsewhere. Every
 //! `src/*.c` is compiled as Chipmunk's CMake build does (`-std=gnu99`), with Debian's
-//! floating-point-relevant flags (`-O2`, no `-ffast-math`, no `-march`: SSE2 double arithmetic
-//! without fused multiply-adds, so results are bit-identical to Debian's `libchipmunk`) plus
-//! `-DNDEBUG`, which drops the debug build's per-body sanity checks and soft assertions (Debian's
-//! binary package is built without it). The objects are position-independent, so the same static
-//! archive serves the `pushbench` binary and the Python extension.
+//! floating-point-relevant flags (no `-ffast-math`, no `-march`: SSE2 double arithmetic without
+//! fused multiply-adds, so results are bit-identical to Debian's `libchipmunk`) plus `-DNDEBUG`,
+//! which drops the debug build's per-body sanity checks and soft assertions (Debian's binary
+//! package is built without it). The files a step runs through are one `-O3` translation unit
+//! ([`UNITY_FILES`]) that starts with `csrc/chipmunk_math.h`, exact shortcuts for the libm calls
+//! of every substep. The objects are position-independent, so the same static archive serves
+//! the `pushbench` binary and the Python extension.
 //!
 //! Without the source, the build falls back to Debian's `libchipmunk.so` (`libchipmunk-dev`, the
-//! debug build, about 12% slower a step) with a warning, or fails with how to get either.
+//! debug build: ~62k instructions a state step against ~45k) with a warning, or fails with how to
+//! get either.
 
 use std::path::{Path, PathBuf};
 
