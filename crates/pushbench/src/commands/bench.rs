@@ -1,5 +1,7 @@
 //! `pushbench bench`: control steps per second on one thread, for random actions, with state
-//! observations (coverage computed every step, as gym_pusht does) and with 96×96 pixels.
+//! observations (coverage computed every step, as gym_pusht does) and with 96×96 pixels, per
+//! wall-clock second and per CPU second of the thread (which other jobs on a shared machine do
+//! not inflate).
 //!
 //! `tools/bench_gym_pusht.py` times gym_pusht the same way; the README shows both.
 
@@ -11,6 +13,7 @@ use pushbench_sim::rng::NumpyRng;
 use serde_json::json;
 
 use crate::args::{EmbodimentArg, TaskArgs, fixed_goal_env};
+use pushbench_arms::bench::thread_cpu_s;
 
 /// Control steps timed in the planar world by default.
 pub const PLANAR_DEFAULT_STEPS: u64 = 200_000;
@@ -73,11 +76,25 @@ pub struct BenchArgs {
     pub embodiment: EmbodimentArg,
 }
 
+/// Steps per second of one timed run.
+#[derive(Debug, Clone, Copy)]
+struct Rate {
+    /// Per wall-clock second.
+    wall: f64,
+    /// Per CPU second of the timing thread.
+    cpu: f64,
+}
+
 /// Times `steps` random-action steps; `pixels` > 0 also renders a frame of that size each step.
-fn time_steps(env: &mut Env, steps: u64, episode_steps: u64, pixels: usize) -> anyhow::Result<f64> {
+fn time_steps(
+    env: &mut Env,
+    steps: u64,
+    episode_steps: u64,
+    pixels: usize,
+) -> anyhow::Result<Rate> {
     let mut rng = NumpyRng::from_seed(12345);
     let mut sink = 0.0f64;
-    let start = Instant::now();
+    let (start, start_cpu) = (Instant::now(), thread_cpu_s());
     let mut seed = 0;
     for i in 0..steps {
         if i % episode_steps == 0 {
@@ -92,9 +109,12 @@ fn time_steps(env: &mut Env, steps: u64, episode_steps: u64, pixels: usize) -> a
             sink += f64::from(frame.data[0]);
         }
     }
-    let elapsed = start.elapsed().as_secs_f64();
+    let (elapsed, cpu) = (start.elapsed().as_secs_f64(), thread_cpu_s() - start_cpu);
     std::hint::black_box(sink);
-    Ok(steps as f64 / elapsed)
+    Ok(Rate {
+        wall: steps as f64 / elapsed,
+        cpu: steps as f64 / cpu,
+    })
 }
 
 /// Runs the benchmark and prints steps/s.
@@ -121,18 +141,23 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         println!(
             "{}",
             json!({"task": task.kind_name(), "letter": task.letter().map(String::from),
-                   "state_steps_per_s": state_rate, "pixels_steps_per_s": pixel_rate, "pixels_px": args.pixels})
+                   "state_steps_per_s": state_rate.wall, "pixels_steps_per_s": pixel_rate.map(|r| r.wall),
+                   "state_steps_per_cpu_s": state_rate.cpu, "pixels_steps_per_cpu_s": pixel_rate.map(|r| r.cpu),
+                   "pixels_px": args.pixels})
         );
     } else {
         println!(
             "pushbench bench ({}, one thread, random actions)",
             task.kind_name()
         );
-        println!("  state observations:  {state_rate:>10.0} control steps/s ({steps} steps)");
+        println!(
+            "  state observations:  {:>10.0} control steps/s ({:.0} per CPU s; {steps} steps)",
+            state_rate.wall, state_rate.cpu
+        );
         if let Some(r) = pixel_rate {
             println!(
-                "  {0}x{0} pixels:        {r:>10.0} control steps/s ({pixel_steps} steps)",
-                args.pixels
+                "  {0}x{0} pixels:        {1:>10.0} control steps/s ({2:.0} per CPU s; {pixel_steps} steps)",
+                args.pixels, r.wall, r.cpu
             );
         }
     }
