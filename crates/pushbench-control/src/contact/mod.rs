@@ -59,11 +59,16 @@ impl ContactConfig {
     /// The tunables with the push speeds capped so that the block's slide after release,
     /// as identified so far, stays within [`PhaseConfig::slide_allow_px`]; approaches, which
     /// touch the block only where they end, may go [`APPROACH_OVER_PUSH_SPEED`] times as fast.
+    /// Where the block slides, a single push that keeps straying is given up for a staged
+    /// one ([`phases::LOOPED_PUSH_REPLANS`]).
     fn capped(&self, slide: &SlideId) -> (PlannerConfig, PhaseConfig) {
         let (mut planner, mut phases) = (self.planner, self.phases);
         let v = slide.push_speed_limit_px_s(phases.slide_allow_px);
         planner.push_speed_px_s = planner.push_speed_px_s.min(v);
         phases.cruise_push_speed_px_s = phases.cruise_push_speed_px_s.min(v);
+        if v.is_finite() {
+            phases.looped_push_replans = Some(phases::LOOPED_PUSH_REPLANS);
+        }
         let approach = APPROACH_OVER_PUSH_SPEED * v;
         planner.approach_speed_px_s = planner.approach_speed_px_s.min(approach);
         phases.motion.v_max_px_s = phases.motion.v_max_px_s.min(approach);

@@ -55,6 +55,9 @@ pub struct PhaseConfig {
     pub ramp_px_s_per_step: f64,
     /// Plans in an episode after which every fourth plan is a push toward open space.
     pub max_plans_before_reset: u32,
+    /// Path replans in one push after which it is given up for a staged push (`None`: never;
+    /// set where the block slides on a table, see [`LOOPED_PUSH_REPLANS`]).
+    pub looped_push_replans: Option<u32>,
     /// Tracking horizon, steps (0: kinematic tracking only).
     pub horizon: usize,
     /// Tracker iterations per step.
@@ -82,6 +85,7 @@ impl Default for PhaseConfig {
             finish_px: 40.0,
             ramp_px_s_per_step: 200.0,
             max_plans_before_reset: 8,
+            looped_push_replans: None,
             horizon: 3,
             track_iterations: 4,
             track: TrackWeights::default(),
@@ -216,7 +220,19 @@ pub struct Stats {
     pub staged: Cell<u32>,
     /// Total length of the paths followed (first plan and replans), px.
     pub planned_px: Cell<f64>,
+    /// Paths replanned in the current push.
+    pub push_replans: Cell<u32>,
+    /// The next plan takes a staged push (the last single push looped, see
+    /// [`LOOPED_PUSH_REPLANS`]).
+    pub staged_next: Cell<bool>,
 }
+
+/// Path replans in one push after which it is given up for a staged push, on a table: each
+/// replan of a single push that strays is a whole new Dubins word (a loop of 200–400 px when
+/// the block is near the goal). On a table the slide-capped push strays again and again, and
+/// circles the goal until the step limit (the Franka's camera, Push-T seeds 40, 68, 74, 115,
+/// 179). gym_pusht's pushes keep to their paths, and the planar episodes keep their plans.
+pub const LOOPED_PUSH_REPLANS: u32 = 3;
 
 fn bump(c: &Cell<u32>) {
     c.set(c.get() + 1);
@@ -317,6 +333,11 @@ fn plan(ctx: &Context, s: &ModelState) -> Phase {
         ctx.arena,
         ctx.plan_cfg,
     );
+    let single = if ctx.stats.staged_next.replace(false) {
+        None
+    } else {
+        single
+    };
     let bound = single.as_ref().map(|p| p.cost_s).unwrap_or(f64::INFINITY);
     let staged = planner::staged(
         ctx.shape,
@@ -591,6 +612,17 @@ fn push_step(
         };
         if steps > 0 {
             bump(&ctx.stats.path_replans);
+            bump(&ctx.stats.push_replans);
+            if ctx
+                .cfg
+                .looped_push_replans
+                .is_some_and(|n| ctx.stats.push_replans.get() >= n)
+            {
+                ctx.stats.staged_next.set(true);
+                return Step::Goto(Phase::Plan);
+            }
+        } else {
+            ctx.stats.push_replans.set(0);
         }
         ctx.stats
             .planned_px
