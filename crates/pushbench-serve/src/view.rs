@@ -1,9 +1,14 @@
 //! What the page shows of a 3-D arm: frames from the world's own renderer (the harness's
-//! [`World::figure_frame`], the overview camera that shows the whole arm, for the arena view;
-//! [`World::observation_frame`], the calibrated 96 × 96 camera, beside it), PNG-encoded
-//! into data URLs of a bounded size, and the overview camera's map from the table to its
-//! image, so the page turns the pointer on the picture into the planar action target (px),
-//! as in the planar task.
+//! [`pushbench_harness::World::figure_frame`], the overview camera that shows the whole
+//! arm, for the arena view; [`pushbench_harness::World::observation_frame`], the
+//! calibrated 96 × 96 camera, beside it) as data URLs of a bounded size, and the overview
+//! camera's map from the table to its image, so the page turns the pointer on the picture
+//! into the planar action target (px), as in the planar task.
+//!
+//! PNG it is, for the live view too: fast compression encodes a 320² view in ~0.3 ms to
+//! ~25 KB, and the browser decodes it off its main thread within the wait for the next
+//! animation frame; raw RGB (300 KB in base64) drew no sooner (docs/serve.md, Latency;
+//! `benches/arm_frames.rs`).
 //!
 //! The planar world is drawn by the page from state ([`crate::scene`]); only the arms need
 //! pictures, since a canvas drawing of the plane cannot show an arm.
@@ -14,7 +19,6 @@ use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use nalgebra::Point3;
 use pushbench_arms::camera::Camera;
 use pushbench_arms::frames::planar_to_table;
-use pushbench_harness::World;
 use pushbench_sim::render::Rgb8Image;
 use serde::Serialize;
 
@@ -93,12 +97,7 @@ pub fn apply(h: &[[f64; 3]; 3], p: [f64; 2]) -> [f64; 2] {
     [r[0] / r[2], r[1] / r[2]]
 }
 
-/// The arena view of an arms world now: the overview camera at `size` px, a PNG data URL.
-pub fn view_url(world: &mut World, size: usize) -> Option<String> {
-    png_data_url(&world.figure_frame(size))
-}
-
-/// A frame as a PNG data URL (fast compression: a live frame is encoded in ~1–3 ms), None
+/// A frame as a PNG data URL (fast compression: a live view is encoded in ~0.3 ms), None
 /// when it cannot be encoded or exceeds [`MAX_FRAME_URL_BYTES`].
 pub fn png_data_url(img: &Rgb8Image) -> Option<String> {
     let mut png = Vec::new();
