@@ -79,7 +79,7 @@ const fn row(
 }
 
 /// The README's results table, row by row, with the command behind each.
-const ROWS: [Row; 28] = [
+const ROWS: [Row; 29] = [
     row(
         "Push-T, state",
         "`contact`",
@@ -233,6 +233,12 @@ const ROWS: [Row; 28] = [
         "`contact`",
         None,
         Pushbench("eval --embodiment franka --controller contact --obs vision"),
+    ),
+    row(
+        "Franka Panda, Push-T, vision 96×96 (the arm's camera), seeds 200..399",
+        "`contact`",
+        None,
+        Pushbench("eval --embodiment franka --controller contact --obs vision --seeds 200..399"),
     ),
     row(
         "UR5e, Push-T, vision 96×96 (the arm's camera)",
