@@ -30,18 +30,10 @@ pub struct ArmBench {
     pub steps: u64,
 }
 
-/// CPU time of the calling thread, s (`CLOCK_THREAD_CPUTIME_ID`).
+/// CPU time of the calling thread, s (`CLOCK_THREAD_CPUTIME_ID`, through `cpu-time`); 0 where
+/// the clock is unavailable.
 pub fn thread_cpu_s() -> f64 {
-    let mut ts = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: clock_gettime only writes the timespec we pass; the clock id is a constant.
-    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    if rc != 0 {
-        return 0.0;
-    }
-    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+    cpu_time::ThreadTime::try_now().map_or(0.0, |t| t.as_duration().as_secs_f64())
 }
 
 /// Times `steps` control steps of random targets on `robot` pushing the `task` block, then

@@ -326,18 +326,9 @@ pub fn run_episode_in(
     Ok(result)
 }
 
-/// CPU time consumed by the calling thread so far, ms (`CLOCK_THREAD_CPUTIME_ID`).
+/// CPU time consumed by the calling thread so far, ms (the arms' thread clock, one for all).
 fn thread_cpu_ms() -> f64 {
-    let mut ts = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: clock_gettime only writes the timespec we pass; the clock id is a constant.
-    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    if rc != 0 {
-        return 0.0;
-    }
-    ts.tv_sec as f64 * 1e3 + ts.tv_nsec as f64 * 1e-6
+    pushbench_arms::bench::thread_cpu_s() * 1e3
 }
 
 /// The observe → act → step loop; returns the failure, or None on success.
