@@ -31,6 +31,7 @@
 use std::fmt;
 
 use pushbench_planar::constants::{DT_S, PD_GAINS, PUSHER_RADIUS_PX, SUBSTEPS};
+use pushbench_planar::polygon::bounds;
 use pushbench_planar::pusher::PusherModel;
 use serde::{Deserialize, Serialize};
 
@@ -289,11 +290,11 @@ impl Perturbation {
     /// The centre-of-gravity offset, body frame, px: `cog_offset_frac` of the block's
     /// bounding box (width along x, height along y) in direction `cog_offset_angle_rad`.
     pub fn cog_offset_px(&self, block: &BlockGeometry) -> Point {
-        let (lo, hi) = bounding_box(&block.exterior);
+        let [x0, y0, x1, y1] = bounds(&block.exterior);
         let (s, c) = self.cog_offset_angle_rad.sin_cos();
         [
-            self.cog_offset_frac * (hi[0] - lo[0]) * c,
-            self.cog_offset_frac * (hi[1] - lo[1]) * s,
+            self.cog_offset_frac * (x1 - x0) * c,
+            self.cog_offset_frac * (y1 - y0) * s,
         ]
     }
 
@@ -417,18 +418,6 @@ pub fn world_at(
     };
     world.set_state(state);
     world
-}
-
-fn bounding_box(ring: &[Point]) -> (Point, Point) {
-    ring.iter().fold(
-        ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
-        |(lo, hi), v| {
-            (
-                [lo[0].min(v[0]), lo[1].min(v[1])],
-                [hi[0].max(v[0]), hi[1].max(v[1])],
-            )
-        },
-    )
 }
 
 /// `--perturb NAME=VALUE[,NAME=VALUE]`: axes fixed to a value, each at most once.
