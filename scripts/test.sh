@@ -9,6 +9,13 @@ bash scripts/install-deps.sh
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --release -- -D warnings
 cargo test --workspace --release
+if [ "${PUSHBENCH_FREE_DISK:-0}" = 1 ]; then
+  # CI only (.ci/run sets it): the Rust test binaries (~2.5 GB) are not needed by the Python
+  # steps, whose LeRobot venv (torch with its CUDA libraries, ~8.5 GB) is the largest thing on
+  # the disk. The binaries in target/release/ are hard links and stay.
+  find target/release/deps -maxdepth 1 -type f -executable ! -name '*.so' -delete
+fi
+df -h . | tail -1
 if [ -x crates/pushbench-py/run_tests.sh ]; then
   crates/pushbench-py/run_tests.sh
 fi

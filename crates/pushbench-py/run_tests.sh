@@ -27,15 +27,17 @@ requirements="${PUSHBENCH_REQUIREMENTS:-$here/requirements-test.txt}"
 stamp="$venv/.pushbench-requirements"
 if ! cmp -s "$requirements" "$stamp"; then
     echo "run_tests.sh: installing test requirements"
-    "$venv/bin/python" -m pip install --quiet --upgrade pip
-    "$venv/bin/python" -m pip install --quiet -r "$requirements"
+    # No wheel cache: the LeRobot requirements' torch brings ~4 GB of CUDA wheels, which a
+    # cache would keep a second copy of on a CI machine's disk.
+    "$venv/bin/python" -m pip install --quiet --no-cache-dir --upgrade pip
+    "$venv/bin/python" -m pip install --quiet --no-cache-dir -r "$requirements"
     cp "$requirements" "$stamp"
 fi
 
 echo "run_tests.sh: building and installing pushbench"
 # maturin (the build backend) must be on PATH for pip's build hooks.
 PATH="$venv/bin:$PATH" "$venv/bin/python" -m pip install --quiet --no-build-isolation \
-    --no-deps --force-reinstall "$here"
+    --no-cache-dir --no-deps --force-reinstall "$here"
 
 cd "$here"
 exec "$venv/bin/python" -m pytest "$@"
