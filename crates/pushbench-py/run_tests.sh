@@ -10,6 +10,7 @@
 #   PUSHBENCH_VENV          the venv to use (default: <repo>/.venv/pushbench-py, git-ignored)
 #   PUSHBENCH_REQUIREMENTS  what it installs (default: requirements-test.txt beside this script)
 #   PYTHON                  the interpreter that creates it (default: python3)
+#   PUSHBENCH_WHEEL         a built pushbench wheel to install instead of building from source
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -34,10 +35,16 @@ if ! cmp -s "$requirements" "$stamp"; then
     cp "$requirements" "$stamp"
 fi
 
-echo "run_tests.sh: building and installing pushbench"
-# maturin (the build backend) must be on PATH for pip's build hooks.
-PATH="$venv/bin:$PATH" "$venv/bin/python" -m pip install --quiet --no-build-isolation \
-    --no-cache-dir --no-deps --force-reinstall "$here"
+if [ -n "${PUSHBENCH_WHEEL:-}" ]; then
+    echo "run_tests.sh: installing $PUSHBENCH_WHEEL"
+    "$venv/bin/python" -m pip install --quiet --no-cache-dir --no-deps --force-reinstall \
+        "$PUSHBENCH_WHEEL"
+else
+    echo "run_tests.sh: building and installing pushbench"
+    # maturin (the build backend) must be on PATH for pip's build hooks.
+    PATH="$venv/bin:$PATH" "$venv/bin/python" -m pip install --quiet --no-build-isolation \
+        --no-cache-dir --no-deps --force-reinstall "$here"
+fi
 
 cd "$here"
 exec "$venv/bin/python" -m pytest "$@"
