@@ -27,6 +27,7 @@ fn model(params: Inertia) -> QuasiStaticModel {
         shape: tee_shape(),
         params,
         pusher: PusherModel::gym_pusht(),
+        friction: 0.0,
     }
 }
 

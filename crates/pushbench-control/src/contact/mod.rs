@@ -218,6 +218,7 @@ impl Episode {
                 shape: shape.clone(),
                 params,
                 pusher,
+                friction: spec.friction.filter(|mu| mu.is_finite() && *mu > 0.0).unwrap_or(0.0),
             },
             shape,
             lib,
@@ -261,6 +262,7 @@ impl Episode {
                 s.block_w = predicted.block_w;
                 s.bias_v = predicted.bias_v;
                 s.bias_w = predicted.bias_w;
+                s.warm = predicted.warm;
             }
         }
         s

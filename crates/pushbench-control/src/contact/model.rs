@@ -9,6 +9,16 @@
 //! body-frame contact is held fixed (a circular arc of the block), and [`QuasiStaticModel::step`] replays one control step
 //! substep by substep in Chipmunk's order (positions, contacts, velocities from the contact
 //! solve with its penetration bias), which the tests check against the real physics.
+//!
+//! With Coulomb friction μ between the disc and the block (`QuasiStaticModel::friction`, a
+//! perturbed world's `pusher_friction`) the replay follows `cpArbiterApplyImpulse` in full:
+//! the cached impulses of the last substep's contacts are applied first (warm starting, only
+//! for a piece that was in contact the substep before), then every one of the solver's ten
+//! iterations computes, per contact, the bias impulse, the normal impulse with its
+//! accumulated clamp at 0 and the tangent impulse `jt = −vrt·tMass` with its accumulated
+//! clamp at ±μ·jnAcc, all from the same velocities, and applies them together. The
+//! accumulated impulses are carried into the next substep (and control step) in
+//! [`ModelState::warm`]. With μ = 0 the frictionless solve above runs unchanged.
 
 use crate::model::identify::OneStepModel;
 use crate::model::shape::BlockShape;
@@ -25,6 +35,21 @@ pub const COLLISION_SLOP_PX: f64 = 0.1;
 pub const COLLISION_BIAS: f64 = 0.001_797_010_299_914_43; // (1 − 0.1)^60
 /// Impulse-solver iterations per substep (Chipmunk's default).
 pub const SOLVER_ITERATIONS: usize = 10;
+/// Pieces whose contact impulses are carried for warm starting (a disc touches at most a few
+/// convex pieces at once).
+pub const MAX_WARM_CONTACTS: usize = 4;
+
+/// The accumulated impulse of one pusher–piece contact after a substep's solve (Chipmunk's
+/// cached `jnAcc`, `jtAcc`), which warm-starts the next substep's solve (friction only).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CachedImpulse {
+    /// Convex piece index.
+    pub piece: usize,
+    /// Normal impulse (mass 1), px/s.
+    pub jn: f64,
+    /// Tangent impulse along `perp(n)` (mass 1), px/s.
+    pub jt: f64,
+}
 
 /// Full model state between control steps.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -41,6 +66,8 @@ pub struct ModelState {
     pub bias_v: Point,
     /// Penetration-correction angular velocity, rad/s.
     pub bias_w: f64,
+    /// Contact impulses of the last substep, for warm starting (empty without friction).
+    pub warm: [Option<CachedImpulse>; MAX_WARM_CONTACTS],
 }
 
 /// What happened during one modelled control step.
@@ -65,6 +92,12 @@ struct Contact {
     n_mass: f64,
     j_acc: f64,
     j_bias: f64,
+    /// Convex piece index.
+    piece: usize,
+    /// 1 / (1/m + (r×t)²/I), `t = perp(n)` (friction only).
+    t_mass: f64,
+    /// Accumulated tangent impulse (friction only).
+    jt_acc: f64,
 }
 
 /// The quasi-static world model: block shape and parameters plus the pusher drive.
@@ -76,6 +109,9 @@ pub struct QuasiStaticModel {
     pub params: Inertia,
     /// Pusher drive.
     pub pusher: PusherModel,
+    /// Coulomb friction coefficient between the disc and the block (0: gym_pusht's
+    /// frictionless contact; the spec's `friction` when stated).
+    pub friction: f64,
 }
 
 impl QuasiStaticModel {
@@ -137,6 +173,8 @@ impl QuasiStaticModel {
         let mut g = to_world(s.pose, cog);
         let mut theta = s.pose[2];
         let (mut v, mut w, mut bv, mut bw) = (s.block_v, s.block_w, s.bias_v, s.bias_w);
+        let mu = self.friction;
+        let mut warm = s.warm;
         let mut report = StepReport::default();
         let mut contacts: Vec<Contact> = Vec::with_capacity(self.shape.pieces.len());
         for _ in 0..self.pusher.substeps() {
@@ -166,13 +204,21 @@ impl QuasiStaticModel {
                         n_mass: 1.0 / (1.0 + rn * rn / k),
                         j_acc: 0.0,
                         j_bias: 0.0,
+                        piece: i,
+                        t_mass: 0.0,
+                        jt_acc: 0.0,
                     });
                 }
             }
             // Damping 0: the block starts every solve at rest.
             v = [0.0, 0.0];
             w = 0.0;
-            if !contacts.is_empty() {
+            if self.friction > 0.0 {
+                if !contacts.is_empty() {
+                    report.contact_substeps += 1;
+                }
+                (v, w, bv, bw) = solve_with_friction(&mut contacts, &mut warm, k, mu, pusher.v);
+            } else if !contacts.is_empty() {
                 report.contact_substeps += 1;
                 let iters = if contacts.len() == 1 {
                     1
@@ -211,6 +257,7 @@ impl QuasiStaticModel {
             block_w: w,
             bias_v: bv,
             bias_w: bw,
+            warm,
         };
         report.end_gap_px = self.gap(&out);
         (out, report)
@@ -232,6 +279,62 @@ impl QuasiStaticModel {
     pub fn distance_to_cog(&self, pose: [f64; 3], p: Point) -> f64 {
         norm(sub(p, to_world(pose, self.params.cog)))
     }
+}
+
+/// One substep's contact solve with Coulomb friction μ in `cpSpaceStep`'s order, from a block
+/// at rest (damping 0): warm start from `warm` (contacts of pieces in contact the substep
+/// before), [`SOLVER_ITERATIONS`] rounds of `cpArbiterApplyImpulse`, and the accumulated
+/// impulses written back to `warm`. Returns the block's velocity, angular velocity and bias
+/// velocities (mass 1, `k` = I/m px²).
+fn solve_with_friction(
+    contacts: &mut [Contact],
+    warm: &mut [Option<CachedImpulse>; MAX_WARM_CONTACTS],
+    k: f64,
+    mu: f64,
+    pusher_v: Point,
+) -> (Point, f64, Point, f64) {
+    let (mut v, mut w, mut bv, mut bw) = ([0.0, 0.0], 0.0, [0.0, 0.0], 0.0);
+    for c in contacts.iter_mut() {
+        let rt = cross(c.r, perp(c.n));
+        c.t_mass = 1.0 / (1.0 + rt * rt / k);
+        if let Some(old) = warm.iter().flatten().find(|o| o.piece == c.piece) {
+            c.j_acc = old.jn;
+            c.jt_acc = old.jt;
+            let j = add(scale(c.n, c.j_acc), scale(perp(c.n), c.jt_acc));
+            v = add(v, j);
+            w += cross(c.r, j) / k;
+        }
+    }
+    for _ in 0..SOLVER_ITERATIONS {
+        for c in contacts.iter_mut() {
+            let t = perp(c.n);
+            let vb = add(bv, scale(perp(c.r), bw));
+            let vr = sub(add(v, scale(perp(c.r), w)), pusher_v);
+            let (vbn, vrn, vrt) = (dot(vb, c.n), dot(vr, c.n), dot(vr, t));
+            let old_bias = c.j_bias;
+            c.j_bias = (old_bias + (c.bias - vbn) * c.n_mass).max(0.0);
+            let old_n = c.j_acc;
+            c.j_acc = (old_n + -vrn * c.n_mass).max(0.0);
+            let jt_max = mu * c.j_acc;
+            let old_t = c.jt_acc;
+            c.jt_acc = (old_t + -vrt * c.t_mass).clamp(-jt_max, jt_max);
+            let dj_bias = c.j_bias - old_bias;
+            bv = add(bv, scale(c.n, dj_bias));
+            bw += cross(c.r, c.n) * dj_bias / k;
+            let j = add(scale(c.n, c.j_acc - old_n), scale(t, c.jt_acc - old_t));
+            v = add(v, j);
+            w += cross(c.r, j) / k;
+        }
+    }
+    *warm = [None; MAX_WARM_CONTACTS];
+    for (slot, c) in warm.iter_mut().zip(contacts.iter()) {
+        *slot = Some(CachedImpulse {
+            piece: c.piece,
+            jn: c.j_acc,
+            jt: c.jt_acc,
+        });
+    }
+    (v, w, bv, bw)
 }
 
 impl OneStepModel for QuasiStaticModel {

@@ -1,0 +1,97 @@
+//! The contact controller's replay model with Coulomb friction between the disc and the
+//! block, against the real physics: gym_pusht's world with the perturbed `pusher_friction`
+//! (Chipmunk's own friction solve), for pushes at several offsets and angles.
+
+use pushbench_control::contact::model::{ModelState, QuasiStaticModel};
+use pushbench_control::model::shape::BlockShape;
+use pushbench_planar::geometry::{add, rotate, scale, sub, to_world, wrap_angle};
+use pushbench_planar::push_model::Inertia;
+use pushbench_planar::pusher::{PusherModel, PusherState};
+use pushbench_sim::env::{Env, EnvConfig, Task};
+use pushbench_sim::perturb::Perturbation;
+use pushbench_sim::spec::{TaskSpec, Visibility};
+
+const TRUE: Inertia = Inertia {
+    cog: [0.0, 45.0],
+    inertia_ratio_px2: 3000.0,
+};
+
+fn model(friction: f64) -> QuasiStaticModel {
+    let spec = TaskSpec::for_task(Task::PushT, Visibility::Full).unwrap();
+    QuasiStaticModel {
+        shape: BlockShape::from_spec(spec.shape.as_ref().unwrap()).unwrap(),
+        params: TRUE,
+        pusher: PusherModel::gym_pusht(),
+        friction,
+    }
+}
+
+/// A disc 3 px off the top face at offset `x_px`, driven for `steps` control steps of
+/// `step_px` along the inward normal turned by `angle_rad`: the block pose after it in the
+/// model with friction `model_mu` and in the real world with pusher friction `mu`.
+fn push(
+    x_px: f64,
+    angle_rad: f64,
+    step_px: f64,
+    steps: usize,
+    mu: f64,
+    model_mu: f64,
+) -> ([f64; 3], [f64; 3]) {
+    let pose = [256.0, 200.0, 0.3];
+    let m = model(model_mu);
+    let start = to_world(pose, [x_px, -18.0]);
+    let dir = rotate([0.0, 1.0], pose[2] + angle_rad);
+    let mut s = ModelState {
+        pusher: PusherState {
+            p: start,
+            v: [0.0, 0.0],
+        },
+        pose,
+        ..Default::default()
+    };
+    let mut env = Env::new(EnvConfig::benchmark(Task::PushT)).unwrap();
+    let mut world = Perturbation::nominal();
+    world.pusher_friction = mu;
+    env.set_perturbation(Some(world));
+    let q = add(sub([pose[0], pose[1]], TRUE.cog), rotate(TRUE.cog, pose[2]));
+    env.reset_to_state([start[0], start[1], q[0], q[1], pose[2]], Some(0))
+        .unwrap();
+    for k in 1..=steps {
+        let a = add(start, scale(dir, step_px * k as f64));
+        s = m.step(&s, a).0;
+        env.step(a).unwrap();
+    }
+    let o = env.obs();
+    (s.pose, [o[2], o[3], o[4]])
+}
+
+/// Largest position (px) and angle (rad) difference over a grid of pushes.
+fn worst(mu: f64, model_mu: f64) -> (f64, f64) {
+    let mut worst: (f64, f64) = (0.0, 0.0);
+    for x in [-40.0, -15.0, 0.0, 20.0, 45.0] {
+        for angle in [-0.6, -0.3, 0.0, 0.25, 0.5] {
+            for (step_px, steps) in [(8.0, 8), (30.0, 4)] {
+                let (m, w) = push(x, angle, step_px, steps, mu, model_mu);
+                let dp = (m[0] - w[0]).hypot(m[1] - w[1]);
+                let da = wrap_angle(m[2] - w[2]).abs();
+                worst = (worst.0.max(dp), worst.1.max(da));
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn friction_replay_matches_the_real_world() {
+    for mu in [0.15, 0.3, 0.6] {
+        let (dp, da) = worst(mu, mu);
+        let (dp0, da0) = worst(mu, 0.0);
+        eprintln!(
+            "mu {mu}: friction model {dp:.2e} px {da:.2e} rad, frictionless {dp0:.2e} px {da0:.2e} rad"
+        );
+        // Measured: ≤ 2e-7 px and 1.5e-9 rad (rounding; the solve is replayed exactly).
+        assert!(dp < 1e-5 && da < 1e-7, "mu {mu}: {dp} px, {da} rad");
+        // The frictionless model is far off: friction is what the replay adds.
+        assert!(dp0 > 5.0 && da0 > 0.05, "mu {mu}: {dp0} px, {da0} rad");
+    }
+}
