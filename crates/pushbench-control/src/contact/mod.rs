@@ -218,7 +218,10 @@ impl Episode {
                 shape: shape.clone(),
                 params,
                 pusher,
-                friction: spec.friction.filter(|mu| mu.is_finite() && *mu > 0.0).unwrap_or(0.0),
+                friction: spec
+                    .friction
+                    .filter(|mu| mu.is_finite() && *mu > 0.0)
+                    .unwrap_or(0.0),
             },
             shape,
             lib,

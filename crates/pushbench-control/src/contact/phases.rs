@@ -286,6 +286,15 @@ impl Step {
 /// Runs the machine for one step; returns the action and leaves `phase` updated.
 pub fn act(ctx: &Context, phase: &mut Phase, s: &ModelState) -> Point {
     let debug = ctx.debug;
+    if debug {
+        eprintln!(
+            "state pusher {:.1?} v {:.1?} pose {:.2?} gap {:.2}",
+            s.pusher.p,
+            s.pusher.v,
+            s.pose,
+            ctx.model.gap(s)
+        );
+    }
     for _ in 0..4 {
         if debug {
             eprintln!("  phase {}", phase.summary());
@@ -504,6 +513,9 @@ fn approach_step(
             steps: 0,
         });
     }
+    if let Some(a) = separate(ctx, s) {
+        return Step::Act(a);
+    }
     // No safe route (walls moved in the way, or the block moved): choose again rather than
     // push through the block.
     let Some(path) = planner::approach_route(
@@ -529,6 +541,28 @@ fn approach_step(
         ctx.cfg.motion,
         ctx.action_bounds,
         Some(&obstacle),
+    ))
+}
+
+/// Gap below which a disc leaving a block with friction first steps straight off it, px.
+pub const SEPARATION_GAP_PX: f64 = 1.0;
+
+/// With friction between the disc and the block, a disc touching the block that moves along
+/// it drags it (sticking contact carries the block round with the disc): before a route
+/// around the block, the disc steps straight off (to [`planner::escape_point`], just outside
+/// the near clearance) and stops there. `None` without friction (the disc slides along the
+/// block) or when it is clear.
+fn separate(ctx: &Context, s: &ModelState) -> Option<Point> {
+    if ctx.model.friction <= 0.0 || ctx.model.gap(s) >= SEPARATION_GAP_PX {
+        return None;
+    }
+    let obs = planner::obstacle(ctx.shape, s.pose, ctx.arena, ctx.plan_cfg);
+    let target = planner::escape_point(ctx.shape, s.pose, s.pusher.p, &obs);
+    Some(clamp_to_box(
+        ctx.model
+            .pusher
+            .action_for(s.pusher, target, [0.0, 0.0], 0.002),
+        ctx.action_bounds,
     ))
 }
 
