@@ -34,7 +34,9 @@ use pushbench_planar::push_model::Inertia;
 use pushbench_planar::pusher::PusherState;
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
-use crate::model::identify::{IdentifyConfig, ReplayFit, Sample, SlideId};
+use crate::model::identify::{
+    FrictionConfig, FrictionFit, IdentifyConfig, ReplayFit, Sample, SlideId,
+};
 use crate::model::shape::BlockShape;
 use crate::{Action, ControlError, Controller, Observation};
 use face_pushes::ContactLibrary;
@@ -92,6 +94,8 @@ struct Episode {
     last_contact: bool,
     /// Online estimate of the withheld mass distribution (`None` when the spec gives it).
     identifier: Option<ReplayFit<ModelState>>,
+    /// Online estimate of the withheld disc–block friction (`None` when the spec gives it).
+    friction_fit: Option<FrictionFit<ModelState>>,
     /// Disc radius, px.
     radius_px: f64,
     /// The block's slide after release (none in gym_pusht's world; on a table it caps the
@@ -142,6 +146,11 @@ impl ContactController {
     /// The block parameters currently assumed (spec values or estimates).
     pub fn params(&self) -> Option<Inertia> {
         self.episode.as_ref().map(|e| e.model.params)
+    }
+
+    /// The disc–block friction coefficient currently assumed (the spec's or the estimate).
+    pub fn friction(&self) -> Option<f64> {
+        self.episode.as_ref().map(|e| e.model.friction)
     }
 }
 
@@ -198,6 +207,7 @@ impl Episode {
             }
         };
         let pusher = crate::pusher::from_spec(spec, radius);
+        let stated_friction = spec.friction.filter(|mu| mu.is_finite() && *mu >= 0.0);
         let lib = ContactLibrary::new(&shape, &params, radius);
         if lib.faces.is_empty() {
             return Err(ControlError::Invalid(
@@ -218,10 +228,7 @@ impl Episode {
                 shape: shape.clone(),
                 params,
                 pusher,
-                friction: spec
-                    .friction
-                    .filter(|mu| mu.is_finite() && *mu > 0.0)
-                    .unwrap_or(0.0),
+                friction: stated_friction.unwrap_or(0.0),
             },
             shape,
             lib,
@@ -233,6 +240,10 @@ impl Episode {
             last: None,
             last_contact: false,
             identifier,
+            friction_fit: match stated_friction {
+                Some(_) => None,
+                None => Some(FrictionFit::new(FrictionConfig::default())),
+            },
             radius_px: radius,
             slide: SlideId::from_table_friction(spec.table_friction),
             stats: Stats::default(),
@@ -275,9 +286,9 @@ impl Episode {
 impl Episode {
     /// Learns from the last step if it pushed the block (visibility `shape` only).
     fn identify(&mut self, s: &ModelState) {
-        let Some(id) = self.identifier.as_mut() else {
+        if self.identifier.is_none() && self.friction_fit.is_none() {
             return;
-        };
+        }
         let Some((prev, action, _)) = self.last else {
             return;
         };
@@ -294,14 +305,23 @@ impl Episode {
         if moved < 0.2 || near_wall(prev.pose) || near_wall(s.pose) {
             return;
         }
-        id.record(Sample {
+        let sample = Sample {
             start: prev,
             action,
             observed: s.pose,
-        });
-        if id.refine(&self.model, 2) {
-            self.model.params = id.estimate();
-            self.lib = ContactLibrary::new(&self.shape, &self.model.params, self.radius_px);
+        };
+        if let Some(id) = self.identifier.as_mut() {
+            id.record(sample);
+            if id.refine(&self.model, 2) {
+                self.model.params = id.estimate();
+                self.lib = ContactLibrary::new(&self.shape, &self.model.params, self.radius_px);
+            }
+        }
+        if let Some(fit) = self.friction_fit.as_mut() {
+            fit.record(sample);
+            if fit.refine(&self.model, &self.model.params, 2) {
+                self.model.friction = fit.estimate();
+            }
         }
     }
 }

@@ -20,7 +20,7 @@
 //! accumulated impulses are carried into the next substep (and control step) in
 //! [`ModelState::warm`]. With μ = 0 the frictionless solve above runs unchanged.
 
-use crate::model::identify::OneStepModel;
+use crate::model::identify::{FrictionModel, OneStepModel};
 use crate::model::shape::BlockShape;
 use pushbench_planar::geometry::{
     Point, add, cross, dist, dot, norm, perp, rotate, scale, sub, to_body, to_world,
@@ -164,6 +164,18 @@ impl QuasiStaticModel {
         s: &ModelState,
         action: Point,
     ) -> (ModelState, StepReport) {
+        self.step_with_friction(params, self.friction, s, action)
+    }
+
+    /// [`QuasiStaticModel::step`] with other block parameters and disc–block friction `mu`
+    /// (for identification).
+    pub fn step_with_friction(
+        &self,
+        params: &Inertia,
+        mu: f64,
+        s: &ModelState,
+        action: Point,
+    ) -> (ModelState, StepReport) {
         let dt = self.pusher.dt_s();
         let k = params.inertia_ratio_px2;
         let bias_coef = 1.0 - COLLISION_BIAS.powf(dt);
@@ -173,7 +185,6 @@ impl QuasiStaticModel {
         let mut g = to_world(s.pose, cog);
         let mut theta = s.pose[2];
         let (mut v, mut w, mut bv, mut bw) = (s.block_v, s.block_w, s.bias_v, s.bias_w);
-        let mu = self.friction;
         let mut warm = s.warm;
         let mut report = StepReport::default();
         let mut contacts: Vec<Contact> = Vec::with_capacity(self.shape.pieces.len());
@@ -213,7 +224,7 @@ impl QuasiStaticModel {
             // Damping 0: the block starts every solve at rest.
             v = [0.0, 0.0];
             w = 0.0;
-            if self.friction > 0.0 {
+            if mu > 0.0 {
                 if !contacts.is_empty() {
                     report.contact_substeps += 1;
                 }
@@ -342,5 +353,19 @@ impl OneStepModel for QuasiStaticModel {
 
     fn predict_pose(&self, params: &Inertia, start: &ModelState, action: Point) -> [f64; 3] {
         self.step_with(params, start, action).0.pose
+    }
+}
+
+impl FrictionModel for QuasiStaticModel {
+    type State = ModelState;
+
+    fn predict_pose_with_friction(
+        &self,
+        params: &Inertia,
+        mu: f64,
+        start: &ModelState,
+        action: Point,
+    ) -> [f64; 3] {
+        self.step_with_friction(params, mu, start, action).0.pose
     }
 }

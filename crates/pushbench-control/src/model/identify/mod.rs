@@ -12,16 +12,21 @@
 //! - [`kinematic`]: linear least squares on the quasi-static kinematics of clean
 //!   single-contact steps ([`InertiaId`]; the `mpc` controller's).
 //!
+//! [`friction`] fits the disc–block friction coefficient μ beside [`replay`]'s fit
+//! ([`FrictionFit`] over any [`FrictionModel`]).
+//!
 //! [`pusher_gains`] fits the PD gains by replaying the actions ([`PusherId`]); [`slide`] the
 //! block's slide after release on a table ([`SlideId`]). The Dubins
 //! adapter's μ probing stays in its room (`dubins::adapter::identify`): it identifies a
 //! parameter of that method's flat model, not of the block.
 
+pub mod friction;
 pub mod kinematic;
 pub mod pusher_gains;
 pub mod replay;
 pub mod slide;
 
+pub use friction::{FrictionConfig, FrictionFit, FrictionModel};
 pub use kinematic::InertiaId;
 pub use pusher_gains::PusherId;
 pub use replay::{IdentifyConfig, MAX_SAMPLES, OneStepModel, ReplayFit, Sample};
