@@ -7,7 +7,9 @@ use pushbench_control::contact::{self, model::ModelState, model::QuasiStaticMode
 use pushbench_control::model::identify::{FrictionConfig, FrictionFit, Sample};
 use pushbench_control::model::shape::BlockShape;
 use pushbench_control::{Controller, Observation};
+use pushbench_planar::friction_push::friction_push;
 use pushbench_planar::geometry::{add, rotate, scale, sub, to_world, wrap_angle};
+use pushbench_planar::geometry::{norm, to_body};
 use pushbench_planar::push_model::Inertia;
 use pushbench_planar::pusher::{PusherModel, PusherState};
 use pushbench_sim::env::{Env, EnvConfig, Task};
@@ -180,4 +182,44 @@ fn shape_visibility_identifies_mu_and_solves() {
         // Measured: within 0.013 of the truth.
         assert!((e - mu).abs() < 0.05, "seed {seed} mu {mu}: estimate {e}");
     }
+}
+
+#[test]
+fn the_closed_form_push_matches_the_replay() {
+    // A disc pushing the top face at an angle: the replay's last substep (Chipmunk's
+    // iterated, warm-started solve) against the closed-form sticking/sliding push.
+    let (mut worst_v, mut worst_w, mut slid, mut stuck) = (0.0f64, 0.0f64, 0, 0);
+    for mu in [0.0, 0.15, 0.3, 0.6] {
+        let m = model(mu);
+        for x in [-35.0, 0.0, 25.0] {
+            for angle in [-0.7, -0.2, 0.3, 0.6] {
+                let pose = [256.0, 200.0, 0.3];
+                let start = to_world(pose, [x, -16.0]);
+                let dir = rotate([0.0, 1.0], pose[2] + angle);
+                let mut s = at_rest(start, pose);
+                for k in 1..=6 {
+                    s = m.step(&s, add(start, scale(dir, 12.0 * k as f64))).0;
+                }
+                let body = to_body(s.pose, s.pusher.p);
+                let (_, q) = m.shape.signed_distance(body);
+                let n_body = scale(sub(q, body), 1.0 / norm(sub(q, body)));
+                let r = rotate(sub(q, TRUE.cog), s.pose[2]);
+                let n = rotate(n_body, s.pose[2]);
+                let p = friction_push(r, n, s.pusher.v, mu, TRUE.inertia_ratio_px2);
+                if p.sticking {
+                    stuck += 1;
+                } else {
+                    slid += 1;
+                }
+                worst_v = worst_v.max(norm(sub(p.v_cog, s.block_v)) / norm(s.block_v));
+                worst_w = worst_w.max((p.omega_rad_s - s.block_w).abs());
+            }
+        }
+    }
+    eprintln!(
+        "closed form vs replay: CoG velocity {worst_v:.2e} (relative), ω {worst_w:.2e} rad/s; {stuck} sticking, {slid} sliding"
+    );
+    assert!(stuck > 0 && slid > 0);
+    // Measured: 3.2e-7 relative and 1.6e-7 rad/s.
+    assert!(worst_v < 1e-5 && worst_w < 1e-5, "{worst_v} {worst_w}");
 }

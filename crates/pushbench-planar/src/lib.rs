@@ -13,6 +13,8 @@
 //! - [`coverage`]: exact footprint overlap of two sets of convex pieces (the success metric).
 //! - [`symmetry`]: the poses in which a shape covers its own goal footprint (goal equivalents).
 //! - [`push_model`]: the quasi-static frictionless point push in closed form.
+//! - [`friction_push`]: the quasi-static point push with Coulomb friction (sticking or
+//!   sliding on the cone's edge).
 //! - [`dubins`]: shortest Dubins words with separate left and right radii.
 //! - [`constants`]: the arena, walls, pusher radius, PD gains and timing of gym_pusht.
 //! - [`pusher`]: the PD-driven pusher disc, stepped as the world steps it and as a linear map.
@@ -20,6 +22,7 @@
 pub mod constants;
 pub mod coverage;
 pub mod dubins;
+pub mod friction_push;
 pub mod geometry;
 pub mod polygon;
 pub mod push_model;
