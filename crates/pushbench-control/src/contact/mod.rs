@@ -34,7 +34,7 @@ use pushbench_planar::push_model::Inertia;
 use pushbench_planar::pusher::PusherState;
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
-use crate::model::identify::{IdentifyConfig, ReplayFit, Sample, SlideId};
+use crate::model::identify::{IdentifyConfig, PusherId, ReplayFit, Sample, SlideId};
 use crate::model::shape::BlockShape;
 use crate::{Action, ControlError, Controller, Observation};
 use face_pushes::ContactLibrary;
@@ -86,8 +86,19 @@ struct Episode {
     arena: Arena,
     action_bounds: [f64; 4],
     phase: Phase,
-    /// Last observation, action sent, and the model's prediction of its outcome.
+    /// Last observation, the target the world applies in the step after it (the action
+    /// sent, or under latency an earlier one), and the model's prediction of the outcome.
     last: Option<(ModelState, Point, ModelState)>,
+    /// The pusher's observed positions and the actions sent: the action latency (never
+    /// stated) and, when the spec withholds them, the PD gains are fitted to them.
+    drive: PusherId,
+    /// Whether the spec states the PD gains, dt and substeps.
+    gains_given: bool,
+    /// How far (px) an observed pusher position may miss the drive's prediction before the
+    /// drive and the latency are refitted.
+    tracking_tolerance_px: f64,
+    /// Control steps so far.
+    steps: u32,
     /// Whether the last modelled step had the disc on the block.
     last_contact: bool,
     /// Online estimate of the withheld mass distribution (`None` when the spec gives it).
@@ -227,6 +238,10 @@ impl Episode {
             action_bounds: spec.arena,
             phase: Phase::Plan,
             last: None,
+            drive: PusherId::default(),
+            gains_given: spec.pd_gains.is_some() && spec.dt.is_some() && spec.substeps.is_some(),
+            tracking_tolerance_px: crate::pusher::tracking_tolerance_px(spec),
+            steps: 0,
             last_contact: false,
             identifier,
             radius_px: radius,
@@ -301,6 +316,32 @@ impl Episode {
     }
 }
 
+/// Control steps at which the drive is refitted when its predictions miss (every step before
+/// the last of them): the delay and the gains are constants of the episode, so a few fits on
+/// a growing record settle them, and each replays the whole record.
+const DRIVE_REFITS_AT: [u32; 12] = [1, 2, 3, 4, 5, 6, 8, 10, 14, 20, 30, 45];
+
+impl Episode {
+    /// Refits the action latency (and the gains where the spec withholds them) when the last
+    /// prediction of the pusher missed the observation `p`, px.
+    fn identify_drive(&mut self, p: Point) {
+        self.drive.observe(p);
+        let Some((_, _, predicted)) = &self.last else {
+            return;
+        };
+        let missed = norm(sub(predicted.pusher.p, p)) > self.tracking_tolerance_px;
+        if !missed || !DRIVE_REFITS_AT.contains(&self.steps) {
+            return;
+        }
+        let fitted = self.drive.fit_delay(&self.model.pusher, !self.gains_given);
+        if fitted != self.model.pusher
+            && self.drive.replay_error(&fitted) < self.drive.replay_error(&self.model.pusher)
+        {
+            self.model.pusher = fitted;
+        }
+    }
+}
+
 impl Controller for ContactController {
     fn reset(&mut self, spec: &TaskSpec) -> Result<(), ControlError> {
         self.episode = None;
@@ -320,6 +361,7 @@ impl Controller for ContactController {
                 "non-finite observation {obs:?}"
             )));
         }
+        ep.identify_drive([obs[0], obs[1]]);
         let s = ep.estimate(&obs);
         ep.identify(&s);
         let touching = ep.last_contact || ep.model.gap(&s) < 1.0;
@@ -339,16 +381,25 @@ impl Controller for ContactController {
             stats: &ep.stats,
             debug: ep.debug,
         };
-        let a = phases::act(&ctx, &mut ep.phase, &s);
+        // Under latency the action sent now is applied after those still in flight: plan
+        // from the state they will have made.
+        let in_flight = ep.drive.in_flight();
+        let ahead = in_flight
+            .iter()
+            .fold(s, |st, &target| ep.model.step(&st, target).0);
+        let a = phases::act(&ctx, &mut ep.phase, &ahead);
         let a = clamp_to_box(a, ep.action_bounds);
         let a = if a.iter().all(|v| v.is_finite()) {
             a
         } else {
             s.pusher.p
         };
-        let (predicted, report) = ep.model.step(&s, a);
-        ep.last = Some((s, a, predicted));
+        let applied = in_flight.first().copied().unwrap_or(a);
+        let (predicted, report) = ep.model.step(&s, applied);
+        ep.last = Some((s, applied, predicted));
         ep.last_contact = report.contact_substeps > 0;
+        ep.drive.act(a);
+        ep.steps += 1;
         Ok(a)
     }
 }

@@ -1,22 +1,31 @@
-//! The pusher's PD gains from the observation stream (the `mpc` controller's
-//! identification under visibility `shape`).
+//! The pusher's drive from the observation stream: its PD gains (withheld under visibility
+//! `shape`) and the action latency (never stated: a real arm's command reaches its motors
+//! late, and `--world perturbed` delays actions by 0–2 steps).
 //!
-//! The pusher is kinematic, so its trajectory depends only on the actions and the PD law.
-//! [`PusherId`] replays the recorded actions from the episode start for a candidate
-//! `(kp, kv)` and fits the observed positions by Gauss–Newton. With gym_pusht's defaults as
-//! the prior the fit is exact after one step; from a wrong prior it converges in a few
-//! iterations.
+//! The pusher is kinematic, so its trajectory depends only on the actions it received and
+//! the PD law. [`PusherId`] replays the recorded actions from the episode start for a
+//! candidate drive and delay, and fits the observed positions: the gains by Gauss–Newton
+//! ([`PusherId::fit`]), the delay by trying each candidate ([`PusherId::fit_delay`]). With
+//! gym_pusht's drive the replay is exact after one step; from a wrong prior the gains converge
+//! in a few iterations. While an action is in flight the world holds the pusher where the
+//! reset put it (the harness's latency channel), which is what the replay assumes too.
 
-use pushbench_planar::geometry::{Point, dot, sub};
+use pushbench_planar::geometry::{Point, sub};
 use pushbench_planar::pusher::{PusherModel, PusherState};
 
-/// Replays actions through a candidate pusher model and fits its gains.
+/// The most action latency [`PusherId::fit_delay`] considers, control steps (the perturbed
+/// worlds draw 0–2; `--perturb` accepts up to 4).
+pub const MAX_DELAY_STEPS: usize = 4;
+
+/// Replays actions through a candidate pusher drive and delay, and fits them.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct PusherId {
     /// Observed positions, px (index 0 = reset).
     positions: Vec<Point>,
     /// Actions sent after each observation.
     actions: Vec<Point>,
+    /// Steps between sending an action and the world applying it (the current estimate).
+    delay_steps: usize,
 }
 
 impl PusherId {
@@ -30,35 +39,82 @@ impl PusherId {
         self.actions.push(a);
     }
 
-    /// Sum of squared position errors (px²) of replaying the last `window` steps with `model`,
-    /// starting from rest at the first position (the reset state).
-    pub fn replay_error(&self, model: &PusherModel) -> f64 {
-        let n = self
-            .actions
-            .len()
-            .min(self.positions.len().saturating_sub(1));
-        if n == 0 {
-            return 0.0;
-        }
-        let mut s = at_rest(self.positions[0]);
-        let mut e = 0.0;
-        for k in 0..n {
-            s = model.step(s, self.actions[k]);
-            let d = sub(s.p, self.positions[k + 1]);
-            e += dot(d, d);
-        }
-        e
+    /// The assumed action latency, control steps (0 until [`PusherId::fit_delay`] finds
+    /// otherwise).
+    pub fn delay_steps(&self) -> usize {
+        self.delay_steps
     }
 
-    /// The velocity (px/s) the pusher has now according to `model`, replaying everything.
-    pub fn velocity(&self, model: &PusherModel) -> Point {
-        let n = self
-            .actions
-            .len()
-            .min(self.positions.len().saturating_sub(1));
-        let mut s = at_rest(self.positions.first().copied().unwrap_or([0.0, 0.0]));
+    /// The target the world applies during step `k` (0-based) under the assumed delay: the
+    /// action sent `delay` steps earlier, or the reset position while none has arrived yet
+    /// (`None` when that action was not sent yet or nothing was observed).
+    pub fn applied(&self, k: usize) -> Option<Point> {
+        self.applied_with(k, self.delay_steps)
+    }
+
+    fn applied_with(&self, k: usize, delay: usize) -> Option<Point> {
+        if k < delay {
+            self.positions.first().copied()
+        } else {
+            self.actions.get(k - delay).copied()
+        }
+    }
+
+    /// The targets the world will apply in the next steps, oldest first: the actions sent
+    /// but not yet applied under the assumed delay (empty without latency). Call it before
+    /// recording the next action.
+    pub fn in_flight(&self) -> Vec<Point> {
+        let next = self.positions.len().saturating_sub(1);
+        (next..next + self.delay_steps)
+            .filter_map(|k| self.applied(k))
+            .collect()
+    }
+
+    /// Steps whose outcome has been observed.
+    fn observed_steps(&self) -> usize {
+        self.actions.len().min(self.positions.len().saturating_sub(1))
+    }
+
+    /// Position residuals (px, x then y per step) of replaying every observed step with
+    /// `model` and `delay`, starting from rest at the reset position.
+    fn residuals(&self, model: &PusherModel, delay: usize) -> Vec<f64> {
+        let n = self.observed_steps();
+        let mut out = Vec::with_capacity(2 * n);
+        let Some(&p0) = self.positions.first() else {
+            return out;
+        };
+        let mut s = at_rest(p0);
         for k in 0..n {
-            s = model.step(s, self.actions[k]);
+            let a = self.applied_with(k, delay).unwrap_or(p0);
+            s = model.step(s, a);
+            let d = sub(s.p, self.positions[k + 1]);
+            out.push(d[0]);
+            out.push(d[1]);
+        }
+        out
+    }
+
+    /// Sum of squared position errors (px²) of replaying every observed step with `model`
+    /// under the assumed delay, starting from rest at the first position (the reset state).
+    pub fn replay_error(&self, model: &PusherModel) -> f64 {
+        self.replay_error_with(model, self.delay_steps)
+    }
+
+    fn replay_error_with(&self, model: &PusherModel, delay: usize) -> f64 {
+        // Summed per step as dot(d, d), the order the fit was measured with.
+        self.residuals(model, delay)
+            .chunks_exact(2)
+            .fold(0.0, |e, d| e + (d[0] * d[0] + d[1] * d[1]))
+    }
+
+    /// The velocity (px/s) the pusher has now according to `model`, replaying everything
+    /// under the assumed delay.
+    pub fn velocity(&self, model: &PusherModel) -> Point {
+        let n = self.observed_steps();
+        let p0 = self.positions.first().copied().unwrap_or([0.0, 0.0]);
+        let mut s = at_rest(p0);
+        for k in 0..n {
+            s = model.step(s, self.applied(k).unwrap_or(p0));
             // Re-anchor on the observation so position errors do not accumulate.
             if k + 1 < self.positions.len() {
                 s.p = self.positions[k + 1];
@@ -67,38 +123,57 @@ impl PusherId {
         s.v
     }
 
-    /// Gauss–Newton fit of `(kp, kv)` starting from `prior` (dt, substeps and speed limit kept).
+    /// Chooses the delay (0..=[`MAX_DELAY_STEPS`]) whose replay fits the observed positions
+    /// best, with `model`'s gains or, when `fit_gains`, gains fitted for each delay from
+    /// `model` as the prior. Returns the drive to use (the fitted one, or `model`). A delay
+    /// replaces a shorter one only when it fits clearly better (half the squared error), so
+    /// noise alone never adds latency; a step with the pusher at rest says nothing, and the
+    /// delay stays.
+    pub fn fit_delay(&mut self, model: &PusherModel, fit_gains: bool) -> PusherModel {
+        let mut best: Option<(usize, f64, PusherModel)> = None;
+        for delay in 0..=MAX_DELAY_STEPS {
+            let m = if fit_gains {
+                self.fit_with(model, delay)
+            } else {
+                *model
+            };
+            let e = self.replay_error_with(&m, delay);
+            match &best {
+                Some((_, be, _)) if !(e < 0.5 * be) => {}
+                _ => best = Some((delay, e, m)),
+            }
+        }
+        match best {
+            Some((delay, _, m)) => {
+                self.delay_steps = delay;
+                m
+            }
+            None => *model,
+        }
+    }
+
+    /// Gauss–Newton fit of `(kp, kv)` under the assumed delay, starting from `prior` (dt,
+    /// substeps and speed limit kept).
     pub fn fit(&self, prior: &PusherModel) -> PusherModel {
+        self.fit_with(prior, self.delay_steps)
+    }
+
+    fn fit_with(&self, prior: &PusherModel, delay: usize) -> PusherModel {
         let [mut kp, mut kv] = prior.gains();
         let make = |kp: f64, kv: f64| {
             PusherModel::new([kp, kv], prior.dt_s(), prior.substeps(), prior.radius_px())
                 .with_max_speed(prior.max_speed_px_s())
         };
-        let mut err = self.replay_error(&make(kp, kv));
+        let mut err = self.replay_error_with(&make(kp, kv), delay);
         for _ in 0..30 {
             if err < 1e-12 {
                 break;
             }
             let hp = 1e-4 * kp.abs().max(1.0);
             let hv = 1e-4 * kv.abs().max(1.0);
-            let residuals = |m: &PusherModel| -> Vec<f64> {
-                let n = self
-                    .actions
-                    .len()
-                    .min(self.positions.len().saturating_sub(1));
-                let mut out = Vec::with_capacity(2 * n);
-                let mut s = at_rest(self.positions[0]);
-                for k in 0..n {
-                    s = m.step(s, self.actions[k]);
-                    let d = sub(s.p, self.positions[k + 1]);
-                    out.push(d[0]);
-                    out.push(d[1]);
-                }
-                out
-            };
-            let r0 = residuals(&make(kp, kv));
-            let rp = residuals(&make(kp + hp, kv));
-            let rv = residuals(&make(kp, kv + hv));
+            let r0 = self.residuals(&make(kp, kv), delay);
+            let rp = self.residuals(&make(kp + hp, kv), delay);
+            let rv = self.residuals(&make(kp, kv + hv), delay);
             let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
             for i in 0..r0.len() {
                 let jp = (rp[i] - r0[i]) / hp;
@@ -121,7 +196,7 @@ impl PusherId {
             for _ in 0..12 {
                 let (nkp, nkv) = (kp + t * dkp, kv + t * dkv);
                 if nkp > 0.0 && nkv >= 0.0 {
-                    let e = self.replay_error(&make(nkp, nkv));
+                    let e = self.replay_error_with(&make(nkp, nkv), delay);
                     if e < err {
                         kp = nkp;
                         kv = nkv;
@@ -180,5 +255,70 @@ mod tests {
         assert!((kv - 20.0).abs() < 1e-3, "{fit:?}");
         let vel = id.velocity(&fit);
         assert!((vel[0] - s.v[0]).abs() < 1e-3 && (vel[1] - s.v[1]).abs() < 1e-3);
+    }
+
+    /// Drives `truth` through `delay` steps of latency (the pusher held at the reset position
+    /// until the first action arrives) and records what a controller sees.
+    fn delayed_run(truth: &PusherModel, delay: usize, noise_px: f64) -> (PusherId, PusherState) {
+        let mut id = PusherId::default();
+        let p0 = [100.0, 100.0];
+        let mut s = at_rest(p0);
+        id.observe(s.p);
+        let mut sent = Vec::new();
+        for k in 0..15 {
+            let a = [
+                100.0 + 20.0 * (k as f64 * 0.7).sin(),
+                100.0 + 15.0 * k as f64,
+            ];
+            id.act(a);
+            sent.push(a);
+            let applied = if k >= delay { sent[k - delay] } else { p0 };
+            s = truth.step(s, applied);
+            // A deterministic stand-in for sensor noise.
+            let e = noise_px * ((k as f64 * 2.3).sin());
+            id.observe([s.p[0] + e, s.p[1] - e]);
+        }
+        (id, s)
+    }
+
+    #[test]
+    fn the_delay_is_found_with_known_and_with_fitted_gains() {
+        let truth = PusherModel::gym_pusht();
+        for delay in 0..=3 {
+            let (mut id, _) = delayed_run(&truth, delay, 0.0);
+            let m = id.fit_delay(&truth, false);
+            assert_eq!(id.delay_steps(), delay);
+            assert_eq!(m, truth);
+            let (mut id, _) = delayed_run(&truth, delay, 0.0);
+            let m = id.fit_delay(&PusherModel::new([70.0, 26.0], 0.01, 10, 15.0), true);
+            assert_eq!(id.delay_steps(), delay, "fitted gains");
+            let [kp, kv] = m.gains();
+            assert!((kp - 100.0).abs() < 1e-3 && (kv - 20.0).abs() < 1e-3, "{m:?}");
+        }
+    }
+
+    #[test]
+    fn noise_alone_adds_no_delay_and_the_delay_survives_it() {
+        let truth = PusherModel::gym_pusht();
+        let (mut id, _) = delayed_run(&truth, 0, 1.0);
+        id.fit_delay(&truth, true);
+        assert_eq!(id.delay_steps(), 0);
+        let (mut id, _) = delayed_run(&truth, 2, 1.0);
+        id.fit_delay(&truth, true);
+        assert_eq!(id.delay_steps(), 2);
+    }
+
+    #[test]
+    fn the_actions_in_flight_are_the_last_ones_sent() {
+        let truth = PusherModel::gym_pusht();
+        let (mut id, _) = delayed_run(&truth, 2, 0.0);
+        assert!(id.in_flight().is_empty(), "no delay assumed yet");
+        id.fit_delay(&truth, false);
+        let sent = &id.actions;
+        assert_eq!(id.in_flight(), vec![sent[13], sent[14]]);
+        // The replayed velocity is the world's.
+        let (_, s) = delayed_run(&truth, 2, 0.0);
+        let v = id.velocity(&truth);
+        assert!((v[0] - s.v[0]).abs() < 1e-9 && (v[1] - s.v[1]).abs() < 1e-9);
     }
 }
