@@ -245,7 +245,11 @@ impl Episode {
             last_contact: false,
             identifier,
             radius_px: radius,
-            slide: SlideId::from_table_friction(spec.table_friction),
+            slide: SlideId::from_spec(
+                spec.table_friction,
+                spec.block_damping_tau,
+                spec.embodiment.is_some(),
+            ),
             stats: Stats::default(),
             debug: std::env::var_os("CONTACT_DEBUG").is_some(),
         })

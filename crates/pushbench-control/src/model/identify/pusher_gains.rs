@@ -72,7 +72,9 @@ impl PusherId {
 
     /// Steps whose outcome has been observed.
     fn observed_steps(&self) -> usize {
-        self.actions.len().min(self.positions.len().saturating_sub(1))
+        self.actions
+            .len()
+            .min(self.positions.len().saturating_sub(1))
     }
 
     /// Position residuals (px, x then y per step) of replaying every observed step with
@@ -293,7 +295,10 @@ mod tests {
             let m = id.fit_delay(&PusherModel::new([70.0, 26.0], 0.01, 10, 15.0), true);
             assert_eq!(id.delay_steps(), delay, "fitted gains");
             let [kp, kv] = m.gains();
-            assert!((kp - 100.0).abs() < 1e-3 && (kv - 20.0).abs() < 1e-3, "{m:?}");
+            assert!(
+                (kp - 100.0).abs() < 1e-3 && (kv - 20.0).abs() < 1e-3,
+                "{m:?}"
+            );
         }
     }
 

@@ -9,6 +9,13 @@
 //! the median of `v²/(2·slide)` over such releases and turns it into the fastest push whose
 //! slide stays within an allowance ([`SlideId::push_speed_limit_px_s`]).
 //!
+//! A perturbed planar world (`--world perturbed`) damps the block's velocity instead
+//! (viscously: `v·exp(−t/τ)`), so a release at `v` slides `v·τ`. Which law holds is read off
+//! the releases when no spec states it: the law whose one coefficient fits the slides seen
+//! best (with a single release, the one that limits the speed more). A stated
+//! `table_friction` or an arm embodiment (a real table) means Coulomb, a stated
+//! `block_damping_tau` viscous.
+//!
 //! In gym_pusht's world no release ever shows a slide, so nothing is recorded and no limit
 //! applies: the planar behaviour is unchanged.
 
@@ -23,13 +30,43 @@ const MIN_SLIDE_PX: f64 = 0.3;
 /// Releases kept (the most recent).
 const MAX_RELEASES: usize = 16;
 
-/// The block's deceleration after release, from a prior and the releases seen.
+/// How the block slows down after release.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SlideLaw {
+    /// Coulomb friction on a table: a constant deceleration, px/s²; slide `v²/(2a)`.
+    Coulomb {
+        /// Deceleration, px/s².
+        deceleration_px_s2: f64,
+    },
+    /// Viscous damping: the velocity decays as `exp(−t/τ)`; slide `v·τ`.
+    Viscous {
+        /// Decay time, s.
+        tau_s: f64,
+    },
+}
+
+impl SlideLaw {
+    /// The fastest release (px/s) whose slide stays within `allow_px`.
+    pub fn speed_limit_px_s(&self, allow_px: f64) -> f64 {
+        match *self {
+            SlideLaw::Coulomb { deceleration_px_s2 } => {
+                (2.0 * deceleration_px_s2 * allow_px).sqrt()
+            }
+            SlideLaw::Viscous { tau_s } => allow_px / tau_s,
+        }
+    }
+}
+
+/// The block's slide after release, from a prior and the releases seen.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct SlideId {
-    /// Deceleration from the spec (`table_friction`·g), px/s², used until releases are seen.
-    prior_px_s2: Option<f64>,
-    /// Deceleration estimates of recent releases, px/s².
-    estimates: Vec<f64>,
+    /// The law from the spec, used until releases are seen.
+    prior: Option<SlideLaw>,
+    /// Whether the law is known to be Coulomb (`Some(true)`), viscous (`Some(false)`), or is
+    /// read off the releases (`None`).
+    coulomb: Option<bool>,
+    /// Recent releases: block speed at release (px/s) and the slide that followed (px).
+    releases: Vec<(f64, f64)>,
     /// The release being watched: block speed at release (px/s) and slide so far (px).
     open: Option<(f64, f64)>,
     /// Block position after the last step, px.
@@ -42,7 +79,12 @@ impl SlideId {
     /// slide is seen).
     pub fn new(prior_px_s2: Option<f64>) -> SlideId {
         SlideId {
-            prior_px_s2: prior_px_s2.filter(|a| a.is_finite() && *a > 0.0),
+            coulomb: Some(true),
+            prior: prior_px_s2
+                .filter(|a| a.is_finite() && *a > 0.0)
+                .map(|a| SlideLaw::Coulomb {
+                    deceleration_px_s2: a,
+                }),
             ..SlideId::default()
         }
     }
@@ -50,6 +92,28 @@ impl SlideId {
     /// The prior of a spec stating the block–table friction coefficient `table_friction`.
     pub fn from_table_friction(table_friction: Option<f64>) -> SlideId {
         SlideId::new(table_friction.map(|mu| mu * GRAVITY_PX_S2))
+    }
+
+    /// The prior of a spec: Coulomb from a stated `table_friction` or an arm embodiment
+    /// (`on_table`), else viscous from a stated `block_damping_tau` (s), else a law read off
+    /// the releases.
+    pub fn from_spec(
+        table_friction: Option<f64>,
+        block_damping_tau_s: Option<f64>,
+        on_table: bool,
+    ) -> SlideId {
+        let tau = block_damping_tau_s.filter(|t| t.is_finite() && *t > 0.0);
+        if table_friction.is_some() || on_table {
+            return SlideId::from_table_friction(table_friction);
+        }
+        match tau {
+            Some(tau_s) => SlideId {
+                prior: Some(SlideLaw::Viscous { tau_s }),
+                coulomb: Some(false),
+                ..SlideId::default()
+            },
+            None => SlideId::default(),
+        }
     }
 
     /// Feeds one control step of `step_s` seconds that ended with the block's position at
@@ -73,30 +137,91 @@ impl SlideId {
             let (v, slide) = (*v, *slide);
             self.open = None;
             if v >= MIN_RELEASE_SPEED_PX_S && slide >= MIN_SLIDE_PX {
-                if self.estimates.len() == MAX_RELEASES {
-                    self.estimates.remove(0);
+                if self.releases.len() == MAX_RELEASES {
+                    self.releases.remove(0);
                 }
-                self.estimates.push(v * v / (2.0 * slide));
+                self.releases.push((v, slide));
             }
         }
     }
 
-    /// The deceleration after release, px/s²: the median of the releases seen, else the prior;
-    /// `None` when neither exists (no slide has shown).
-    pub fn deceleration_px_s2(&self) -> Option<f64> {
-        if self.estimates.is_empty() {
-            return self.prior_px_s2;
+    /// The slide law: fitted to the releases seen, else the prior; `None` when neither
+    /// exists (no slide has shown). Each law's coefficient is the median over the releases
+    /// (`v²/(2·slide)`, `slide/v`); a stated prior fixes the law, else the law whose
+    /// coefficient predicts the slides seen with the smaller squared log error, and with one
+    /// release the one that limits the speed more.
+    pub fn law(&self) -> Option<SlideLaw> {
+        if self.releases.is_empty() {
+            return self.prior;
         }
-        let mut e = self.estimates.clone();
-        e.sort_by(f64::total_cmp);
-        Some(e[e.len() / 2])
+        let median = |mut e: Vec<f64>| {
+            e.sort_by(f64::total_cmp);
+            e[e.len() / 2]
+        };
+        let coulomb = SlideLaw::Coulomb {
+            deceleration_px_s2: median(
+                self.releases
+                    .iter()
+                    .map(|&(v, s)| v * v / (2.0 * s))
+                    .collect(),
+            ),
+        };
+        let viscous = SlideLaw::Viscous {
+            tau_s: median(self.releases.iter().map(|&(v, s)| s / v).collect()),
+        };
+        match self.coulomb {
+            Some(true) => return Some(coulomb),
+            Some(false) => return Some(viscous),
+            None => {}
+        }
+        if self.releases.len() == 1 {
+            // Both fit one release exactly: take the more cautious.
+            let (c, v) = (coulomb.speed_limit_px_s(1.0), viscous.speed_limit_px_s(1.0));
+            return Some(if v < c { viscous } else { coulomb });
+        }
+        let log_error = |law: &SlideLaw| -> f64 {
+            self.releases
+                .iter()
+                .map(|&(v, s)| {
+                    let predicted = match *law {
+                        SlideLaw::Coulomb { deceleration_px_s2 } => {
+                            v * v / (2.0 * deceleration_px_s2)
+                        }
+                        SlideLaw::Viscous { tau_s } => v * tau_s,
+                    };
+                    (predicted / s).ln().powi(2)
+                })
+                .sum()
+        };
+        Some(if log_error(&viscous) < log_error(&coulomb) {
+            viscous
+        } else {
+            coulomb
+        })
     }
 
-    /// The fastest push (px/s) whose slide after release stays within `allow_px` (px):
-    /// `sqrt(2·a·allow)`; infinite while no slide is known.
+    /// The Coulomb deceleration after release, px/s², when that is the law (see
+    /// [`SlideId::law`]).
+    pub fn deceleration_px_s2(&self) -> Option<f64> {
+        match self.law()? {
+            SlideLaw::Coulomb { deceleration_px_s2 } => Some(deceleration_px_s2),
+            SlideLaw::Viscous { .. } => None,
+        }
+    }
+
+    /// The viscous decay time after release, s, when that is the law (see [`SlideId::law`]).
+    pub fn decay_tau_s(&self) -> Option<f64> {
+        match self.law()? {
+            SlideLaw::Viscous { tau_s } => Some(tau_s),
+            SlideLaw::Coulomb { .. } => None,
+        }
+    }
+
+    /// The fastest push (px/s) whose slide after release stays within `allow_px` (px);
+    /// infinite while no slide is known.
     pub fn push_speed_limit_px_s(&self, allow_px: f64) -> f64 {
-        self.deceleration_px_s2()
-            .map_or(f64::INFINITY, |a| (2.0 * a * allow_px).sqrt())
+        self.law()
+            .map_or(f64::INFINITY, |law| law.speed_limit_px_s(allow_px))
     }
 }
 
@@ -153,6 +278,67 @@ mod tests {
         assert_eq!(
             SlideId::from_table_friction(Some(f64::NAN)).deceleration_px_s2(),
             None
+        );
+    }
+
+    /// A block released at `v` (px/s) whose velocity decays as exp(−t/τ), observed every `t` s.
+    fn viscous_release(id: &mut SlideId, v: f64, tau: f64, t: f64) {
+        let mut x = 100.0;
+        id.observe([x, 50.0], true, t);
+        x += v * t;
+        id.observe([x, 50.0], true, t);
+        let mut speed = v;
+        for _ in 0..20 {
+            let kept = (-t / tau).exp();
+            x += speed * tau * (1.0 - kept);
+            speed *= kept;
+            id.observe([x, 50.0], false, t);
+        }
+    }
+
+    #[test]
+    fn the_law_is_read_off_releases_at_different_speeds() {
+        // Viscous (a perturbed planar world): slide v·τ.
+        let mut id = SlideId::from_spec(None, None, false);
+        for v in [150.0, 250.0, 350.0] {
+            viscous_release(&mut id, v, 0.04, 0.1);
+        }
+        let tau = id.decay_tau_s().expect("viscous");
+        assert!((tau / 0.04 - 1.0).abs() < 0.05, "{tau}");
+        assert_eq!(id.deceleration_px_s2(), None);
+        assert!((id.push_speed_limit_px_s(2.0) - 2.0 / tau).abs() < 1e-9);
+        // Coulomb (a table): slide v²/(2a).
+        let mut id = SlideId::from_spec(None, None, false);
+        for v in [150.0, 250.0, 350.0] {
+            release(&mut id, v, 0.3 * GRAVITY_PX_S2, 0.1);
+        }
+        assert!(id.deceleration_px_s2().is_some());
+        assert_eq!(id.decay_tau_s(), None);
+    }
+
+    #[test]
+    fn stated_values_fix_the_law() {
+        let id = SlideId::from_spec(None, Some(0.05), false);
+        assert_eq!(id.law(), Some(SlideLaw::Viscous { tau_s: 0.05 }));
+        assert_eq!(id.push_speed_limit_px_s(2.0), 40.0);
+        // An arm's table is Coulomb, stated or not: viscous-looking releases still fit a
+        // deceleration.
+        let mut id = SlideId::from_spec(None, None, true);
+        assert_eq!(id.law(), None);
+        for v in [150.0, 250.0] {
+            viscous_release(&mut id, v, 0.04, 0.1);
+        }
+        assert!(id.deceleration_px_s2().is_some());
+        assert_eq!(
+            SlideId::from_spec(Some(0.3), Some(0.05), true).law(),
+            Some(SlideLaw::Coulomb {
+                deceleration_px_s2: 0.3 * GRAVITY_PX_S2
+            })
+        );
+        // Nothing stated, nothing seen: no slide, no limit (gym_pusht).
+        assert_eq!(
+            SlideId::from_spec(None, None, false).push_speed_limit_px_s(2.0),
+            f64::INFINITY
         );
     }
 }
