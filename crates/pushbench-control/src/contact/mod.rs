@@ -34,6 +34,7 @@ use pushbench_planar::push_model::Inertia;
 use pushbench_planar::pusher::PusherState;
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
+use crate::model::identify::pusher_gains::DRIVE_REFITS_AT;
 use crate::model::identify::{IdentifyConfig, PusherId, ReplayFit, Sample, SlideId};
 use crate::model::shape::BlockShape;
 use crate::{Action, ControlError, Controller, Observation};
@@ -94,6 +95,9 @@ struct Episode {
     drive: PusherId,
     /// Whether the spec states the PD gains, dt and substeps.
     gains_given: bool,
+    /// Whether the drive's latency is identified: in the planar worlds (an arm's tip lags
+    /// its reference through the arm's dynamics, which a step delay does not describe).
+    fit_latency: bool,
     /// How far (px) an observed pusher position may miss the drive's prediction before the
     /// drive and the latency are refitted.
     tracking_tolerance_px: f64,
@@ -240,6 +244,7 @@ impl Episode {
             last: None,
             drive: PusherId::default(),
             gains_given: spec.pd_gains.is_some() && spec.dt.is_some() && spec.substeps.is_some(),
+            fit_latency: spec.embodiment.is_none(),
             tracking_tolerance_px: crate::pusher::tracking_tolerance_px(spec),
             steps: 0,
             last_contact: false,
@@ -320,11 +325,6 @@ impl Episode {
     }
 }
 
-/// Control steps at which the drive is refitted when its predictions miss (every step before
-/// the last of them): the delay and the gains are constants of the episode, so a few fits on
-/// a growing record settle them, and each replays the whole record.
-const DRIVE_REFITS_AT: [u32; 12] = [1, 2, 3, 4, 5, 6, 8, 10, 14, 20, 30, 45];
-
 impl Episode {
     /// Refits the action latency (and the gains where the spec withholds them) when the last
     /// prediction of the pusher missed the observation `p`, px.
@@ -334,7 +334,7 @@ impl Episode {
             return;
         };
         let missed = norm(sub(predicted.pusher.p, p)) > self.tracking_tolerance_px;
-        if !missed || !DRIVE_REFITS_AT.contains(&self.steps) {
+        if !missed || !self.fit_latency || !DRIVE_REFITS_AT.contains(&self.steps) {
             return;
         }
         let fitted = self.drive.fit_delay(&self.model.pusher, !self.gains_given);

@@ -1,8 +1,8 @@
 //! The MPC controller: episode setup from the spec, the plan–approach–push cycle, replanning
 //! after every push from the observed state.
 
-use pushbench_planar::pusher::PusherModel;
-use pushbench_sim::physics::WorldParts;
+use pushbench_planar::pusher::{PusherModel, PusherState};
+use pushbench_sim::physics::{PhysicsWorld, WorldParts};
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
 use super::approach::ApproachGraph;
@@ -16,6 +16,7 @@ use super::rollout::GoalCheck;
 use super::sampler::SamplerCtx;
 use super::touches::ContactSet;
 use crate::controller::{Action, ControlError, Controller, Observation};
+use crate::model::identify::pusher_gains::DRIVE_REFITS_AT;
 use crate::model::identify::{InertiaId, PusherId};
 use crate::model::shape::BlockShape;
 use pushbench_planar::geometry::{Point, clamp_to_box, dist, rotate, sub, to_body};
@@ -142,6 +143,9 @@ struct Episode {
     steps: u32,
     /// The spec gave the PD gains (else they are identified).
     gains_given: bool,
+    /// Whether the drive's latency is identified (planar worlds; see the contact
+    /// controller's field of the same name).
+    fit_latency: bool,
     /// The spec gave mass, moment and CoG (else they are identified).
     inertia_given: bool,
     pusher_id: PusherId,
@@ -257,13 +261,25 @@ impl Episode {
         let threshold = spec.success_coverage;
         let strict = spec.task == "push-t";
         let tolerance_px = calibrate_tolerance(&block, spec.goal, &goal_pieces, threshold);
-        let twin = WorldParts::in_arena(
+        let mut twin = WorldParts::in_arena(
             shape.pieces.clone(),
             mass,
             moment,
             cog,
             crate::pusher::from_spec(spec, radius_px),
         );
+        if spec.embodiment.is_none() {
+            // A planar world's stated friction and sliding are the twin's too (a perturbed
+            // world under `full`; gym_pusht's are 0). An arm's contacts are MuJoCo's, which
+            // the planar twin does not copy.
+            twin.pusher_friction = spec
+                .friction
+                .filter(|m| m.is_finite() && *m > 0.0)
+                .unwrap_or(0.0);
+            if let Some(tau) = spec.block_damping_tau.filter(|t| t.is_finite() && *t > 0.0) {
+                twin.damping = (-1.0 / tau).exp();
+            }
+        }
         Ok(Episode {
             block,
             contacts,
@@ -283,6 +299,7 @@ impl Episode {
             phase: Phase::Plan,
             steps: 0,
             gains_given: spec.pd_gains.is_some() && spec.dt.is_some() && spec.substeps.is_some(),
+            fit_latency: spec.embodiment.is_none(),
             inertia_given: spec.moment.is_some() && spec.center_of_gravity.is_some(),
             pusher_id: PusherId::default(),
             inertia_id: InertiaId::new(uniform),
@@ -308,6 +325,19 @@ impl Episode {
         let (p, v) = {
             let t = self.tracker.as_ref().ok_or(ControlError::NotReset)?;
             (t.position, t.velocity)
+        };
+        // Under latency the action sent now is applied after those still in flight: plan
+        // from the state the twin says they will make.
+        let in_flight = self.pusher_id.in_flight();
+        let (pose, p, v) = if in_flight.is_empty() {
+            (pose, p, v)
+        } else {
+            let mut ahead = PhysicsWorld::build(&self.twin, pose, PusherState { p, v });
+            for &target in &in_flight {
+                ahead.step(target);
+            }
+            let s = ahead.pusher();
+            (ahead.block_pose(), s.p, s.v)
         };
         let mut action = None;
         for _ in 0..3 {
@@ -407,8 +437,9 @@ impl Episode {
             }
         }
         let a = clamp_to_box(action.unwrap_or(p), self.arena);
+        let applied = in_flight.first().copied().unwrap_or(a);
         if let Some(t) = self.tracker.as_mut() {
-            t.act(a, &self.twin.pusher);
+            t.act(applied, &self.twin.pusher);
         }
         self.pusher_id.act(a);
         self.last_state = Some(state);
@@ -422,6 +453,20 @@ impl Episode {
     /// between pushes when the spec withheld mass, moment and CoG.
     fn identify(&mut self, state: [f64; 5]) {
         let in_sync = self.tracker.as_ref().is_none_or(|t| t.in_sync);
+        if !in_sync && self.fit_latency && DRIVE_REFITS_AT.contains(&self.steps) {
+            // The latency (never stated) and, where withheld, the gains.
+            let fitted = self
+                .pusher_id
+                .fit_delay(&self.twin.pusher, !self.gains_given);
+            if self.pusher_id.replay_error(&fitted) < self.pusher_id.replay_error(&self.twin.pusher)
+            {
+                self.twin.pusher = fitted;
+            }
+            let v = self.pusher_id.velocity(&self.twin.pusher);
+            if let Some(t) = self.tracker.as_mut() {
+                t.velocity = v;
+            }
+        }
         if !in_sync && !self.gains_given && self.pusher_id.len() >= 2 {
             let fit = self.pusher_id.fit(&self.twin.pusher);
             if self.pusher_id.replay_error(&fit) < self.pusher_id.replay_error(&self.twin.pusher) {

@@ -17,6 +17,11 @@ use pushbench_planar::pusher::{PusherModel, PusherState};
 /// worlds draw 0–2; `--perturb` accepts up to 4).
 pub const MAX_DELAY_STEPS: usize = 4;
 
+/// Control steps at which a controller refits the drive when its predictions miss (every
+/// step up to 6, then more sparsely): the delay and the gains are constants of the episode, so
+/// a few fits on a growing record settle them, and each fit replays the whole record.
+pub const DRIVE_REFITS_AT: [u32; 12] = [1, 2, 3, 4, 5, 6, 8, 10, 14, 20, 30, 45];
+
 /// Replays actions through a candidate pusher drive and delay, and fits them.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct PusherId {
