@@ -145,9 +145,10 @@ impl PusherId {
                 *model
             };
             let e = self.replay_error_with(&m, delay);
-            match &best {
-                Some((_, be, _)) if !(e < 0.5 * be) => {}
-                _ => best = Some((delay, e, m)),
+            // NaN errors (a diverged fit) never win.
+            let better = best.as_ref().is_none_or(|(_, be, _)| e < 0.5 * be);
+            if better && !e.is_nan() {
+                best = Some((delay, e, m));
             }
         }
         match best {
