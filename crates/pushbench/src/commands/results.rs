@@ -79,7 +79,7 @@ const fn row(
 }
 
 /// The README's results table, row by row, with the command behind each.
-const ROWS: [Row; 29] = [
+const ROWS: [Row; 33] = [
     row(
         "Push-T, state",
         "`contact`",
@@ -175,6 +175,30 @@ const ROWS: [Row; 29] = [
         "`dubins-refined`",
         Some(["97.2%", "293.8", "12.15", "90.3%"]),
         Pushbench("eval --task alphabet --controller dubins-refined"),
+    ),
+    row(
+        "Push-T, state, perturbed worlds (docs/perturbed.md)",
+        "`contact`",
+        None,
+        Pushbench("eval --controller contact --world perturbed"),
+    ),
+    row(
+        "Push-T, state, perturbed worlds, visibility shape",
+        "`contact`",
+        None,
+        Pushbench("eval --controller contact --world perturbed --visibility shape"),
+    ),
+    row(
+        "Push-Alphabet, state, perturbed worlds",
+        "`mpc`",
+        None,
+        Pushbench("eval --task alphabet --controller mpc --world perturbed"),
+    ),
+    row(
+        "Push-Alphabet, state, perturbed worlds, visibility shape",
+        "`mpc`",
+        None,
+        Pushbench("eval --task alphabet --controller mpc --world perturbed --visibility shape"),
     ),
     row(
         "Franka Panda, Push-Alphabet, state",
