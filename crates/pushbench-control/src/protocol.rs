@@ -6,7 +6,9 @@
 //!
 //! - `{"reset": {"task": "push-t" | "alphabet", "letter": "B", "visibility": "full",
 //!   "obs": "state" | "vision", "embodiment": "planar" | "franka" | "ur5e", "spec": {...}}}`
-//!   → `{"ok": true}` (`embodiment` defaults to the spec's, else `planar`)
+//!   → `{"ok": true}` (`embodiment` defaults to the spec's, else `planar`; a reset without
+//!   `spec` may carry `"world": "perturbed"`, `"perturb": "NAME=VALUE,..."` and `"seed": N`:
+//!   the server then builds the spec of that episode's world, docs/perturbed.md)
 //! - `{"obs": [ax, ay, bx, by, theta]}` or `{"pixels": "<base64 PNG>"}` → `{"action": [x, y]}`
 //! - anything malformed → `{"error": "what was wrong"}`
 //!
@@ -116,6 +118,16 @@ pub struct ResetRequest {
     /// The task specification; without it the server builds the named task's own.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub spec: Option<TaskSpec>,
+    /// The world of the spec the server builds (a reset without `spec`): `nominal`
+    /// (gym_pusht's, the default) or `perturbed` (docs/perturbed.md; needs `seed`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub world: Option<String>,
+    /// Perturbation axes fixed, `NAME=VALUE[,...]` (as `--perturb`; needs `seed`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub perturb: Option<String>,
+    /// The episode's seed, from which a perturbed world's values are drawn.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
 }
 
 /// One request from a driver to a controller.
@@ -229,6 +241,9 @@ pub fn reset_line(spec: &TaskSpec, obs: ObsKind) -> String {
         obs: Some(obs.name().to_string()),
         embodiment: spec.embodiment.clone(),
         spec: Some(spec.clone()),
+        world: None,
+        perturb: None,
+        seed: None,
     };
     json!({ "reset": req }).to_string()
 }
@@ -320,7 +335,10 @@ mod tests {
                 visibility: None,
                 obs: None,
                 embodiment: None,
-                spec: None
+                spec: None,
+                world: None,
+                perturb: None,
+                seed: None,
             }))
         );
     }

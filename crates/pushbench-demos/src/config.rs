@@ -1,6 +1,7 @@
 //! What a demonstration run is asked to do: a plain (clap-free) configuration.
 
 use pushbench_harness::Embodiment;
+use pushbench_sim::perturb::WorldChoice;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -149,6 +150,11 @@ pub struct DemosConfig {
     /// Who pushes: the planar disc (gym_pusht's world) or an arm in 3-D (frames from the
     /// arm world's calibrated camera, `observation.state` the stick tip on the table).
     pub embodiment: Embodiment,
+    /// The world of each episode (`--world`/`--perturb`; gym_pusht's by default). The
+    /// dataset records the world's truth (its frames and true state) and, per episode, the
+    /// drawn perturbation; the actions are the controller's, as it sent them (a perturbed
+    /// world's latency delays them on the way to the world).
+    pub world: WorldChoice,
     /// Video encoding (LeRobot formats).
     pub video: VideoSettings,
     /// Dataset name recorded in the metadata (e.g. `local/pusht_contact`).
@@ -171,6 +177,7 @@ impl std::fmt::Debug for DemosConfig {
             .field("environment_state", &self.environment_state)
             .field("max_steps", &self.max_steps)
             .field("embodiment", &self.embodiment)
+            .field("world", &self.world)
             .field("video", &self.video)
             .field("repo_id", &self.repo_id)
             .finish()
@@ -203,6 +210,7 @@ impl DemosConfig {
             environment_state: false,
             max_steps: None,
             embodiment: Embodiment::Planar,
+            world: WorldChoice::nominal(),
             video: VideoSettings::default(),
             repo_id,
         }
@@ -262,6 +270,11 @@ impl DemosConfig {
         }
         if self.out.as_os_str().is_empty() {
             return Err(DemosError::Config("no output directory given".into()));
+        }
+        if !self.world.is_nominal() && self.embodiment != Embodiment::Planar {
+            return Err(DemosError::Config(
+                "perturbed worlds are planar only so far (embodiment planar)".into(),
+            ));
         }
         self.tasks()?;
         Ok(())

@@ -245,6 +245,7 @@ fn run_into(
                             seed,
                             cfg.max_steps,
                             cfg.embodiment,
+                            &cfg.world,
                             &cfg.controller,
                         )?;
                         let record_time = t0.elapsed();
@@ -321,6 +322,12 @@ fn run_into(
             "video": {"codec": "h264", "encoder": "openh264", "qp": cfg.video.qp, "gop": cfg.video.gop, "pix_fmt": "yuv420p"},
         }
     });
+    let mut header = header;
+    if !cfg.world.is_nominal() {
+        // Nominal datasets keep their metadata as it was.
+        header["pushbench"]["world"] = json!(cfg.world.kind.name());
+        header["pushbench"]["perturb"] = json!(cfg.world.overrides.to_string());
+    }
     pool.install(|| sink.finish(header))?;
     report.write_wall += tw.elapsed();
     report.wall = start.elapsed();

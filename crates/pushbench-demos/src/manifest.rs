@@ -36,7 +36,7 @@ impl Manifest {
     /// Records an episode written as `episode_index`.
     pub fn add(&mut self, ep: &EpisodeRecord, episode_index: i64) {
         let first = self.total;
-        self.episodes.push(json!({
+        let mut entry = json!({
             "episode_index": episode_index,
             "task": ep.task.kind_name(),
             "letter": ep.task.letter().map(|c| c.to_string()),
@@ -48,7 +48,11 @@ impl Manifest {
             "pushes": ep.pushes,
             "dataset_from_index": first,
             "dataset_to_index": first + ep.len() as i64,
-        }));
+        });
+        if let Some(p) = &ep.perturbation {
+            entry["perturbation"] = json!(p);
+        }
+        self.episodes.push(entry);
         for a in &ep.actions {
             self.actions.extend(a.map(|v| v as f32));
         }

@@ -6,9 +6,10 @@
 //! after the last action is not stored.
 
 use pushbench_harness::{
-    Embodiment, EpisodeKey, EpisodeOptions, Failure, Moment, StepHook, World, run_episode,
+    Embodiment, EpisodeKey, EpisodeOptions, Failure, Moment, StepHook, World, run_episode_in,
 };
 use pushbench_sim::env::Task;
+use pushbench_sim::perturb::{Perturbation, WorldChoice};
 
 use crate::DemosError;
 use crate::config::ControllerFactory;
@@ -55,6 +56,8 @@ pub struct EpisodeRecord {
     pub image_hist: ImageHistogram,
     /// Each frame's per-channel mean, 0–255 (for the manifest), filled at the end.
     pub frame_means: Vec<[f32; 3]>,
+    /// The perturbed world the episode ran in (None: gym_pusht's).
+    pub perturbation: Option<Perturbation>,
 }
 
 impl EpisodeRecord {
@@ -92,6 +95,7 @@ impl EpisodeRecord {
             pushes: 0,
             image_hist: ImageHistogram::default(),
             frame_means: Vec::new(),
+            perturbation: None,
         }
     }
 
@@ -110,12 +114,15 @@ impl EpisodeRecord {
 /// Runs the expert on `task` from the reset of `seed` in the world of `embodiment` through
 /// the harness's episode runner (so an episode ends where `pushbench eval`'s does: success,
 /// the step limit, or the block escaping the arena, tipping or leaving the table), recording
-/// every frame with a step hook.
+/// every frame with a step hook, in the world `world` picks for the seed (the frames and
+/// states are that world's truth; a perturbed world's latency and noise sit between the
+/// controller and the world, as in `eval`).
 pub fn record_episode(
     task: Task,
     seed: u64,
     max_steps: Option<u32>,
     embodiment: Embodiment,
+    world: &WorldChoice,
     factory: &ControllerFactory,
 ) -> Result<EpisodeRecord, DemosError> {
     let ctrl_err = |message: String| DemosError::Controller {
@@ -135,10 +142,11 @@ pub fn record_episode(
         kp_local: local_keypoints(task)?,
         error: None,
     };
-    let result = run_episode(
+    let result = run_episode_in(
         controller.as_mut(),
         EpisodeKey::new(task, seed),
         &opts,
+        world,
         Some(&mut recorder),
     )?;
     if let Some(e) = recorder.error {
@@ -158,6 +166,7 @@ pub fn record_episode(
     rec.success = result.success;
     rec.final_coverage = result.final_coverage;
     rec.pushes = result.pushes;
+    rec.perturbation = result.perturbation;
     summarise_frames(&mut rec);
     Ok(rec)
 }

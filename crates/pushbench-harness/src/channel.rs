@@ -64,6 +64,13 @@ impl Channel {
         Channel { in_flight, noise }
     }
 
+    /// The channel of episode `seed` in the world `perturbation` picks: [`Channel::ideal`]
+    /// for gym_pusht's (None), else [`Channel::of`]. Every driver of an episode (the
+    /// harness's runner, `rollout`, the Python environments) builds its channel here.
+    pub fn for_episode(perturbation: Option<&Perturbation>, seed: u64, hold: Point) -> Channel {
+        perturbation.map_or_else(Channel::ideal, |p| Channel::of(p, seed, hold))
+    }
+
     /// Actions delayed on the way (the latency), control steps.
     pub fn latency_steps(&self) -> usize {
         self.in_flight.len()

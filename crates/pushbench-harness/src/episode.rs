@@ -287,9 +287,7 @@ pub fn run_episode_in(
     env.set_perturbation(perturbation)?;
     let (first_obs, info) = env.reset(key.seed)?;
     let spec = env.spec(opts.visibility)?;
-    let mut channel = perturbation.map_or_else(Channel::ideal, |p| {
-        Channel::of(&p, key.seed, info.pos_agent)
-    });
+    let mut channel = Channel::for_episode(perturbation.as_ref(), key.seed, info.pos_agent);
     let mut result = EpisodeResult {
         key,
         success: false,

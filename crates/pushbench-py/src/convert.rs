@@ -3,6 +3,7 @@
 use numpy::PyArray1;
 use pushbench_sim::SimError;
 use pushbench_sim::env::{EnvConfig, Info, Task};
+use pushbench_sim::perturb::{Axis, Overrides, Perturbation, WorldChoice, WorldKind};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -58,5 +59,27 @@ pub fn info_dict<'py>(py: Python<'py>, info: &Info) -> PyResult<Bound<'py, PyDic
     d.set_item("coverage", info.coverage)?;
     d.set_item("pushes", info.pushes)?;
     d.set_item("escaped", info.escaped)?;
+    Ok(d)
+}
+
+/// The world choice of `world` (`nominal` or `perturbed`) and `perturb` (`NAME=VALUE[,...]`,
+/// empty: none), with `pushbench eval`'s parser and messages (a `ValueError` when bad).
+pub fn world_choice(world: &str, perturb: &str) -> PyResult<WorldChoice> {
+    Ok(WorldChoice {
+        kind: WorldKind::parse(world).map_err(sim_err)?,
+        overrides: Overrides::parse(perturb).map_err(sim_err)?,
+    })
+}
+
+/// A perturbation as a dict of its axes (the `--perturb` names; latency an int).
+pub fn perturbation_dict<'py>(py: Python<'py>, p: &Perturbation) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for axis in Axis::ALL {
+        if axis == Axis::LatencySteps {
+            d.set_item(axis.name(), p.latency_steps)?;
+        } else {
+            d.set_item(axis.name(), p.get(axis))?;
+        }
+    }
     Ok(d)
 }

@@ -3,13 +3,16 @@
 use std::sync::Mutex;
 
 use numpy::{PyArray1, PyArray3, PyArrayMethods};
+use pushbench_harness::Channel;
+use pushbench_sim::SimError;
 use pushbench_sim::env::{Env, validate_action};
 use pushbench_sim::geometry::Point;
-use pushbench_sim::spec::{TaskSpec, Visibility};
+use pushbench_sim::perturb::{Perturbation, WorldChoice};
+use pushbench_sim::spec::Visibility;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{config, info_dict};
+use crate::convert::{config, info_dict, perturbation_dict, world_choice};
 use crate::errors::{render_err, sim_err};
 use crate::render::render_frame;
 
@@ -18,13 +21,59 @@ use crate::render::render_frame;
 /// The Python environments draw reset states from gymnasium's `np_random` and hand them to
 /// [`Sim::reset_to_state`]; [`Sim::reset`] draws from the simulator's own numpy-exact
 /// generator instead (the vector environment's path).
+///
+/// A perturbed world (`world="perturbed"` or `perturb`, docs/perturbed.md) puts its physics
+/// in the world and its latency and state noise in the harness's [`Channel`], exactly as
+/// `pushbench eval` and `rollout` do: the state a step or reset returns is what a controller
+/// sees; [`Sim::obs`] and `info` stay the world's truth.
 #[pyclass(module = "pushbench._pushbench", name = "Sim")]
 pub struct Sim {
-    env: Mutex<Env>,
+    env: Mutex<Episode>,
+}
+
+/// The world, how each episode's world is chosen, and the current episode's channel.
+struct Episode {
+    env: Env,
+    choice: WorldChoice,
+    channel: Channel,
+}
+
+impl Episode {
+    /// The info dict of `info`, with the episode's `perturbation` when there is one.
+    fn info<'py>(
+        &self,
+        py: Python<'py>,
+        info: &pushbench_sim::env::Info,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let d = info_dict(py, info)?;
+        if let Some(p) = self.env.perturbation() {
+            d.set_item("perturbation", perturbation_dict(py, p)?)?;
+        }
+        Ok(d)
+    }
+
+    /// Starts the episode's channel once the world is reset (`seed`: the episode's).
+    fn open_channel(&mut self, seed: u64) {
+        let p: Option<Perturbation> = self.env.perturbation().copied();
+        self.channel = Channel::for_episode(p.as_ref(), seed, self.env.info().pos_agent);
+    }
+}
+
+impl std::ops::Deref for Episode {
+    type Target = Env;
+    fn deref(&self) -> &Env {
+        &self.env
+    }
+}
+
+impl std::ops::DerefMut for Episode {
+    fn deref_mut(&mut self) -> &mut Env {
+        &mut self.env
+    }
 }
 
 impl Sim {
-    fn env(&self) -> std::sync::MutexGuard<'_, Env> {
+    fn env(&self) -> std::sync::MutexGuard<'_, Episode> {
         // A panic while holding the lock cannot leave the Env half-updated in a way that
         // matters more than the panic itself: keep serving.
         self.env.lock().unwrap_or_else(|p| p.into_inner())
@@ -43,45 +92,86 @@ pub fn flat_keypoints(kp: &[Point]) -> Vec<f64> {
 
 #[pymethods]
 impl Sim {
-    /// Builds an environment: `task` is `"push-t"` or `"alphabet"` (with `letter`, A to Z).
+    /// Builds an environment: `task` is `"push-t"` or `"alphabet"` (with `letter`, A to Z);
+    /// `world` `"nominal"` (gym_pusht's) or `"perturbed"`, `perturb` `NAME=VALUE[,...]`
+    /// (docs/perturbed.md).
     #[new]
-    #[pyo3(signature = (task = "push-t", letter = None, random_goal = false, max_steps = None))]
+    #[pyo3(signature = (task = "push-t", letter = None, random_goal = false, max_steps = None, world = "nominal", perturb = ""))]
     fn new(
         task: &str,
         letter: Option<&str>,
         random_goal: bool,
         max_steps: Option<u32>,
+        world: &str,
+        perturb: &str,
     ) -> PyResult<Self> {
         let env = Env::new(config(task, letter, random_goal, max_steps)?).map_err(sim_err)?;
         Ok(Sim {
-            env: Mutex::new(env),
+            env: Mutex::new(Episode {
+                env,
+                choice: world_choice(world, perturb)?,
+                channel: Channel::ideal(),
+            }),
         })
     }
 
-    /// gym_pusht's `reset(seed=seed)` with the simulator's own generator; returns the state.
+    /// gym_pusht's `reset(seed=seed)` with the simulator's own generator; returns the state
+    /// a controller sees (a perturbed world's: the episode's seed is `seed`, or seedless the
+    /// generator's next value, as for a randomized goal).
     #[pyo3(signature = (seed = None))]
     fn reset<'py>(&self, py: Python<'py>, seed: Option<u64>) -> Bound<'py, PyArray1<f64>> {
-        let (obs, _) = self.env().reset(seed);
-        obs_array(py, &obs)
+        let mut e = self.env();
+        let choice = e.choice.clone();
+        let (obs, _, drawn) = e.env.reset_in(seed, &choice);
+        e.open_channel(drawn.map_or(0, |(s, _)| s));
+        obs_array(py, &e.channel.state(obs))
     }
 
     /// gym_pusht's `_set_state(state)` after a fresh `_setup()`; with a randomized goal the goal
     /// is drawn from `goal_seed` (the episode's seed, or one drawn from the caller's stream).
-    #[pyo3(signature = (state, goal_seed = None))]
+    /// A perturbed world needs `world_seed` (the episode's seed: its world and noise are
+    /// drawn from it). Returns the state a controller sees.
+    #[pyo3(signature = (state, goal_seed = None, world_seed = None))]
     fn reset_to_state<'py>(
         &self,
         py: Python<'py>,
         state: [f64; 5],
         goal_seed: Option<u64>,
+        world_seed: Option<u64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (obs, _) = self
-            .env()
-            .reset_to_state(state, goal_seed)
-            .map_err(sim_err)?;
-        Ok(obs_array(py, &obs))
+        let mut e = self.env();
+        let perturbation = match world_seed {
+            Some(s) => e.choice.perturbation(s),
+            None if e.choice.is_nominal() => None,
+            None => {
+                return Err(sim_err(SimError::Invalid(
+                    "a perturbed world needs the episode's world_seed".into(),
+                )));
+            }
+        };
+        e.env.set_perturbation(perturbation);
+        let (obs, _) = e.env.reset_to_state(state, goal_seed).map_err(sim_err)?;
+        e.open_channel(world_seed.unwrap_or(0));
+        Ok(obs_array(py, &e.channel.state(obs)))
+    }
+
+    /// The drawn perturbation of the current episode as a dict (None: gym_pusht's world).
+    fn perturbation<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        self.env()
+            .perturbation()
+            .map(|p| perturbation_dict(py, p))
+            .transpose()
+    }
+
+    /// Whether every episode runs in gym_pusht's world exactly.
+    #[getter]
+    fn nominal(&self) -> bool {
+        self.env().choice.is_nominal()
     }
 
     /// One control step toward `(x, y)` px: `(state, reward, terminated, truncated, info)`.
+    /// In a perturbed world the action reaches the world `latency_steps` late and the state
+    /// is what a controller sees (the info stays the truth, with the `perturbation`).
     ///
     /// A NaN, infinite or absurdly large action raises `ValueError` and changes nothing.
     #[allow(clippy::type_complexity)]
@@ -98,17 +188,21 @@ impl Sim {
         Bound<'py, PyDict>,
     )> {
         validate_action([x, y]).map_err(sim_err)?;
-        let step = self.env().step([x, y]).map_err(sim_err)?;
+        let mut e = self.env();
+        let arriving = e.channel.send([x, y]);
+        let step = e.env.step(arriving).map_err(sim_err)?;
+        let seen = e.channel.state(step.obs);
         Ok((
-            obs_array(py, &step.obs),
+            obs_array(py, &seen),
             step.reward,
             step.terminated,
             step.truncated,
-            info_dict(py, &step.info)?,
+            e.info(py, &step.info)?,
         ))
     }
 
-    /// The state observation `[agent_x, agent_y, block_x, block_y, block_angle]`.
+    /// The world's true state `[agent_x, agent_y, block_x, block_y, block_angle]` (what
+    /// `reset` and `step` return in gym_pusht's world).
     fn obs<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         obs_array(py, &self.env().obs())
     }
@@ -126,7 +220,8 @@ impl Sim {
 
     /// The info dict of the current state (`is_success` as of the last step).
     fn info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        info_dict(py, &self.env().info())
+        let e = self.env();
+        e.info(py, &e.env.info())
     }
 
     /// A `size`×`size` RGB frame (uint8, `(size, size, 3)`), with the action marker at
@@ -145,12 +240,12 @@ impl Sim {
     }
 
     /// The task specification of the current episode (its goal) as JSON, redacted to
-    /// `visibility` (`full`, `shape` or `blind`).
+    /// `visibility` (`full`, `shape` or `blind`); under `full` it states a perturbed world's
+    /// drawn physics, as `eval` does (latency and noise never).
     #[pyo3(signature = (visibility = "full"))]
     fn task_spec(&self, visibility: &str) -> PyResult<String> {
         let vis = Visibility::parse(visibility).map_err(sim_err)?;
-        let env = self.env();
-        let spec = TaskSpec::new(env.config(), env.goal(), vis).map_err(sim_err)?;
+        let spec = self.env().task_spec(vis).map_err(sim_err)?;
         serde_json::to_string(&spec)
             .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))
     }

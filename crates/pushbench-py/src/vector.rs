@@ -9,15 +9,17 @@
 use numpy::{
     PyArray1, PyArray2, PyArray4, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods,
 };
+use pushbench_harness::Channel;
 use pushbench_sim::env::{Env, Info, validate_action};
 use pushbench_sim::geometry::Point;
-use pushbench_sim::spec::{TaskSpec, Visibility};
+use pushbench_sim::perturb::{Axis, WorldChoice};
+use pushbench_sim::spec::Visibility;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 
-use crate::convert::config;
+use crate::convert::{config, world_choice};
 use crate::errors::{render_err, sim_err};
 use crate::render::{RenderError, render_frame};
 
@@ -87,9 +89,16 @@ enum Op {
     Keep,
 }
 
-/// One environment and its autoreset bookkeeping.
+/// One environment, its autoreset bookkeeping and its episode's channel (a perturbed
+/// world's latency and state noise, the harness's code: docs/perturbed.md).
 struct Member {
     env: Env,
+    /// How each episode's world is chosen.
+    choice: WorldChoice,
+    /// The current episode's channel between the caller and the world.
+    channel: Channel,
+    /// The state last shown to the caller (what a row of an unmasked reset repeats).
+    seen: [f64; 5],
     /// Ended (terminated or truncated) on the previous step: the next step resets it.
     needs_reset: bool,
     /// The last action taken, kept across resets (gym_pusht's `_last_action`) for the marker.
@@ -275,7 +284,9 @@ fn contiguous<E>(r: Result<E, numpy::AsSliceError>) -> PyResult<E> {
     r.map_err(|e| PyRuntimeError::new_err(format!("output array: {e}")))
 }
 
-/// Writes the current observation and `info` of `m` into `slot`.
+/// Writes the current observation and `info` of `m` into `slot`: the state as the channel
+/// shows it (a fresh observation, or with `fresh` false the last one shown again).
+#[allow(clippy::too_many_arguments)]
 fn write_slot(
     m: &mut Member,
     info: &Info,
@@ -284,10 +295,14 @@ fn write_slot(
     truncated: bool,
     slot: &mut Slot<'_>,
     pixels: Option<usize>,
+    fresh: bool,
 ) -> Result<(), RenderError> {
     let obs = m.env.obs();
     if let Some(s) = slot.state.as_deref_mut() {
-        s.copy_from_slice(&obs);
+        if fresh {
+            m.seen = m.channel.state(obs);
+        }
+        s.copy_from_slice(&m.seen);
     }
     if let Some(s) = slot.env_state.as_deref_mut() {
         for (dst, kp) in s.chunks_mut(2).zip(m.env.keypoints()) {
@@ -332,32 +347,43 @@ fn run_one(
 ) -> Result<(), RenderError> {
     let (reward, terminated, truncated, info) = match op {
         Op::Step(a) => {
-            let s = m.env.step(a).map_err(RenderError::Sim)?;
+            let s = m.env.step(m.channel.send(a)).map_err(RenderError::Sim)?;
             m.last_action = Some(a);
             m.needs_reset = autoreset && (s.terminated || s.truncated);
             (s.reward, s.terminated, s.truncated, s.info)
         }
-        Op::AutoReset => {
-            let (_, info) = m.env.reset(None);
-            m.needs_reset = false;
-            (0.0, false, false, info)
-        }
-        Op::Reset(seed) => {
-            let (_, info) = m.env.reset(seed);
-            m.needs_reset = false;
-            (0.0, false, false, info)
-        }
+        Op::AutoReset => reset_member(m, None),
+        Op::Reset(seed) => reset_member(m, seed),
         Op::ResetTo(state, seed) => {
+            // A perturbed world's reset_to_state carries its seed (checked by `reset`).
+            let world_seed = seed.unwrap_or(0);
+            m.env.set_perturbation(m.choice.perturbation(world_seed));
             let (_, info) = m
                 .env
                 .reset_to_state(state, seed)
                 .map_err(RenderError::Sim)?;
+            open_channel(m, world_seed);
             m.needs_reset = false;
             (0.0, false, false, info)
         }
         Op::Keep => (0.0, false, false, m.env.info()),
     };
-    write_slot(m, &info, reward, terminated, truncated, slot, pixels)
+    let fresh = op != Op::Keep;
+    write_slot(m, &info, reward, terminated, truncated, slot, pixels, fresh)
+}
+
+/// Resets `m` with `seed` (None: continues its generator) into the world its choice picks.
+fn reset_member(m: &mut Member, seed: Option<u64>) -> (f64, bool, bool, Info) {
+    let (_, info, drawn) = m.env.reset_in(seed, &m.choice);
+    open_channel(m, drawn.map_or(0, |(s, _)| s));
+    m.needs_reset = false;
+    (0.0, false, false, info)
+}
+
+/// Starts the channel of `m`'s new episode (`seed`: the episode's).
+fn open_channel(m: &mut Member, seed: u64) {
+    let p = m.env.perturbation().copied();
+    m.channel = Channel::for_episode(p.as_ref(), seed, m.env.info().pos_agent);
 }
 
 /// N environments stepped together on a pool of Rust threads.
@@ -513,6 +539,34 @@ impl VecSim {
         self.members.lock().unwrap_or_else(|p| p.into_inner())
     }
 
+    /// `arrays`' info dict; in a perturbed world with `perturbation`, a dict of `(N,)` arrays
+    /// (one per axis, the `--perturb` names; latency int64) of each environment's episode.
+    fn info_with_world<'py>(
+        &self,
+        py: Python<'py>,
+        arrays: &Arrays<'py>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let d = arrays.info_dict(py)?;
+        let members = self.members_ref();
+        if members.first().is_none_or(|m| m.choice.is_nominal()) {
+            return Ok(d);
+        }
+        let p = PyDict::new(py);
+        for axis in Axis::ALL {
+            let values = members
+                .iter()
+                .map(|m| m.env.perturbation().map_or(f64::NAN, |p| p.get(axis)));
+            if axis == Axis::LatencySteps {
+                let v: Vec<i64> = values.map(|v| v as i64).collect();
+                p.set_item(axis.name(), PyArray1::from_vec(py, v))?;
+            } else {
+                p.set_item(axis.name(), PyArray1::from_vec(py, values.collect()))?;
+            }
+        }
+        d.set_item("perturbation", p)?;
+        Ok(d)
+    }
+
     fn arrays<'py>(&mut self, py: Python<'py>, copy: bool) -> Arrays<'py> {
         let n = self.members().len();
         if copy {
@@ -552,7 +606,8 @@ impl VecSim {
     /// one step is reset (without a seed) on the next (gymnasium's `NEXT_STEP`).
     #[new]
     #[pyo3(signature = (num_envs, task = "push-t", letter = None, random_goal = false,
-        max_steps = None, obs_type = "state", obs_size = 96, num_threads = None, autoreset = true))]
+        max_steps = None, obs_type = "state", obs_size = 96, num_threads = None, autoreset = true,
+        world = "nominal", perturb = ""))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         num_envs: usize,
@@ -564,6 +619,8 @@ impl VecSim {
         obs_size: usize,
         num_threads: Option<usize>,
         autoreset: bool,
+        world: &str,
+        perturb: &str,
     ) -> PyResult<Self> {
         if num_envs == 0 {
             return Err(PyValueError::new_err("num_envs must be at least 1"));
@@ -573,10 +630,14 @@ impl VecSim {
             return Err(PyValueError::new_err("obs_size must be at least 1"));
         }
         let cfg = config(task, letter, random_goal, max_steps)?;
+        let choice = world_choice(world, perturb)?;
         let members = (0..num_envs)
             .map(|_| {
                 Env::new(cfg.clone()).map(|env| Member {
+                    seen: env.obs(),
                     env,
+                    choice: choice.clone(),
+                    channel: Channel::ideal(),
                     needs_reset: false,
                     last_action: None,
                 })
@@ -657,7 +718,14 @@ impl VecSim {
             })
             .collect();
         if let Some(st) = &states {
+            let nominal = self.members_ref()[0].choice.is_nominal();
             for (i, s) in st.iter().enumerate() {
+                if mask[i] && !nominal && seeds[i].is_none() {
+                    return Err(PyValueError::new_err(format!(
+                        "env {i}: reset_to_state in a perturbed world needs a seed (the \
+                         episode's world and noise are drawn from it)"
+                    )));
+                }
                 if mask[i] && s.iter().any(|v| !v.is_finite()) {
                     return Err(PyValueError::new_err(format!(
                         "invalid state for env {i}: every value must be finite (got {s:?})"
@@ -666,7 +734,7 @@ impl VecSim {
             }
         }
         let arrays = self.execute(py, &ops, copy)?;
-        Ok((arrays.obs_dict(py)?, arrays.info_dict(py)?))
+        Ok((arrays.obs_dict(py)?, self.info_with_world(py, &arrays)?))
     }
 
     /// One step of every environment with `actions` (`(N, 2)` float64, px). Environments that
@@ -714,7 +782,7 @@ impl VecSim {
             arrays.rewards.clone(),
             arrays.terminations.clone(),
             arrays.truncations.clone(),
-            arrays.info_dict(py)?,
+            self.info_with_world(py, &arrays)?,
         ))
     }
 
@@ -765,7 +833,7 @@ impl VecSim {
             ))
         })?;
         let vis = Visibility::parse(visibility).map_err(sim_err)?;
-        let spec = TaskSpec::new(m.env.config(), m.env.goal(), vis).map_err(sim_err)?;
+        let spec = m.env.task_spec(vis).map_err(sim_err)?;
         serde_json::to_string(&spec).map_err(|e| PyRuntimeError::new_err(e.to_string()))
     }
 

@@ -307,6 +307,7 @@ pub fn replay(ep: &RecordedEpisode) -> Result<EpisodeRecord, String> {
         ep.seed,
         Some(ep.actions.len() as u32),
         ep.embodiment,
+        &pushbench_sim::perturb::WorldChoice::nominal(),
         &factory,
     )
     .map_err(|e| e.to_string())?;

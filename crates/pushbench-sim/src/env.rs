@@ -8,7 +8,7 @@ use crate::SimError;
 use crate::block::{self, BlockGeometry};
 use crate::chipmunk::DebugDrawCall;
 use crate::geometry::{Point, transform_point};
-use crate::perturb::{self, Perturbation};
+use crate::perturb::{self, Perturbation, WorldChoice};
 use crate::pushes::{PushCounter, bounding_radius, surface_gap, trigger_gap};
 use crate::render::{DrawOp, Layers, Renderer, Rgb8Image, light_color};
 use crate::rng::NumpyRng;
@@ -209,16 +209,51 @@ impl Env {
     /// [`ESCAPE_TOLERANCE_PX`]), so only pushing it deeper counts. `reset_to_state` has no
     /// such allowance: a state given through a wall is escaped at once.
     pub fn reset(&mut self, seed: Option<u64>) -> ([f64; 5], Info) {
+        self.reset_drawing(seed, None);
+        (self.obs(), self.info())
+    }
+
+    /// [`Env::reset`] into the world `choice` picks for the episode (the vector
+    /// environment's path, where seedless resets continue the generator): the episode's seed
+    /// is `seed`, or seedless the generator's next value after the initial state (the
+    /// randomized goal's rule, one value for both); the world of that seed is set for this
+    /// and the next resets. Returns the observation, the info, and the episode's seed and
+    /// perturbation (None for gym_pusht's world, where this is exactly `reset(seed)`).
+    pub fn reset_in(
+        &mut self,
+        seed: Option<u64>,
+        choice: &WorldChoice,
+    ) -> ([f64; 5], Info, Option<(u64, Perturbation)>) {
+        let drawn = self.reset_drawing(seed, Some(choice));
+        (self.obs(), self.info(), drawn)
+    }
+
+    /// The draws of a seeded reset: the initial state, then (for a randomized goal or a
+    /// perturbed `choice`) the episode's seed; `choice` (when given) replaces the world.
+    fn reset_drawing(
+        &mut self,
+        seed: Option<u64>,
+        choice: Option<&WorldChoice>,
+    ) -> Option<(u64, Perturbation)> {
         self.reseed(seed);
         let rng = self.rng.as_mut().expect("seeded above");
         let state = draw_initial_state(rng);
-        let goal = if self.config.random_goal {
-            random_goal(self.block, seed_or_stream(seed, rng))
-        } else {
-            DEFAULT_GOAL
+        let perturbed = choice.filter(|c| !c.is_nominal());
+        let episode_seed =
+            (self.config.random_goal || perturbed.is_some()).then(|| seed_or_stream(seed, rng));
+        let goal = match episode_seed {
+            Some(s) if self.config.random_goal => random_goal(self.block, s),
+            _ => DEFAULT_GOAL,
         };
+        // A stream value is below 2^63 and an explicit seed is a u64: both fit.
+        let drawn = perturbed
+            .zip(episode_seed)
+            .and_then(|(c, s)| c.perturbation(s as u64).map(|p| (s as u64, p)));
+        if choice.is_some() {
+            self.perturbation = drawn.map(|(_, p)| p);
+        }
         self.start_episode(state, goal, true);
-        (self.obs(), self.info())
+        drawn
     }
 
     /// gym_pusht's `reset(seed=seed, options={"reset_to_state": state})`: rebuilds the world

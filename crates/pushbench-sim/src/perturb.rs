@@ -505,6 +505,18 @@ impl WorldKind {
             WorldKind::Perturbed => "perturbed",
         }
     }
+
+    /// The kind named `name` (`nominal` or `perturbed`), else a clear error.
+    pub fn parse(name: &str) -> Result<WorldKind, SimError> {
+        [WorldKind::Nominal, WorldKind::Perturbed]
+            .into_iter()
+            .find(|k| k.name() == name)
+            .ok_or_else(|| {
+                SimError::Invalid(format!(
+                    "unknown world {name:?} (expected \"nominal\" or \"perturbed\")"
+                ))
+            })
+    }
 }
 
 /// `--world` and `--perturb` together: how the world of each episode is chosen.

@@ -6,7 +6,7 @@ use clap::{Args, ValueEnum};
 use pushbench_control::ObsKind;
 use pushbench_harness::Embodiment;
 use pushbench_sim::env::{Env, EnvConfig, Task};
-use pushbench_sim::perturb::{Overrides, WorldKind};
+use pushbench_sim::perturb::{Overrides, WorldChoice, WorldKind};
 use pushbench_sim::spec::Visibility;
 
 /// `push-t` or `alphabet`.
@@ -84,6 +84,36 @@ impl WorldArg {
 /// Parses `--perturb NAME=VALUE[,NAME=VALUE]` (the axes of docs/perturbed.md).
 pub fn parse_overrides(s: &str) -> Result<Overrides, String> {
     Overrides::parse(s).map_err(|e| e.to_string())
+}
+
+/// `--world` and `--perturb`, the options of every command that runs episodes (eval,
+/// practice, exam, rollout, demos): one parser and one check for all of them.
+#[derive(Debug, Clone, Default, Args)]
+pub struct WorldArgs {
+    /// The world: gym_pusht's (nominal), or one drawn per episode from its seed (perturbed:
+    /// block centre of gravity and moment, pusher friction, sliding, PD gains, latency,
+    /// state noise; docs/perturbed.md).
+    #[arg(long, value_enum, default_value = "nominal")]
+    pub world: WorldArg,
+    /// Fix perturbation axes, NAME=VALUE[,NAME=VALUE] (e.g. pusher_friction=0.3,latency_steps=0):
+    /// in a perturbed world the rest stay drawn; in the nominal world only these change.
+    #[arg(long, value_parser = parse_overrides)]
+    pub perturb: Option<Overrides>,
+}
+
+impl WorldArgs {
+    /// The choice of every episode's world, checked against `embodiment` (perturbed worlds
+    /// are planar only so far).
+    pub fn choice(&self, embodiment: Embodiment) -> anyhow::Result<WorldChoice> {
+        let choice = WorldChoice {
+            kind: self.world.kind(),
+            overrides: self.perturb.clone().unwrap_or_default(),
+        };
+        if !choice.is_nominal() && embodiment != Embodiment::Planar {
+            bail!("--world perturbed and --perturb are planar only so far (--embodiment planar)");
+        }
+        Ok(choice)
+    }
 }
 
 /// `--embodiment`: who pushes.

@@ -305,3 +305,78 @@ fn invalid_specs_are_refused_before_any_controller_or_chipmunk_call() {
         }
     }
 }
+
+/// The actions `contact` answers to the same observations after `reset`.
+fn contact_actions(reset: &str) -> Vec<serde_json::Value> {
+    let obs = [
+        r#"{"obs": [374.0, 84.0, 195.68, 230.25, 1.893]}"#,
+        r#"{"obs": [300.0, 150.0, 195.68, 230.25, 1.893]}"#,
+        r#"{"obs": [250.0, 200.0, 197.0, 231.0, 1.9]}"#,
+    ];
+    let input = std::iter::once(reset)
+        .chain(obs)
+        .collect::<Vec<_>>()
+        .join("\n");
+    let r = replies(&["policy", "--controller", "contact"], &input);
+    assert_eq!(r[0], serde_json::json!({"ok": true}), "{reset}");
+    r[1..].to_vec()
+}
+
+#[test]
+fn a_reset_may_name_a_perturbed_world_whose_physics_the_built_spec_states() {
+    let nominal = contact_actions(r#"{"reset": {"task": "push-t"}}"#);
+    let perturbed =
+        contact_actions(r#"{"reset": {"task": "push-t", "world": "perturbed", "seed": 3}}"#);
+    assert_ne!(
+        nominal, perturbed,
+        "the drawn gains and mass properties reach the controller"
+    );
+    assert_eq!(
+        nominal,
+        contact_actions(r#"{"reset": {"task": "push-t", "world": "nominal", "seed": 3}}"#)
+    );
+    // `shape` states none of the drawn physics: the controller plans on the nominal world.
+    assert_eq!(
+        contact_actions(r#"{"reset": {"task": "push-t", "visibility": "shape"}}"#),
+        contact_actions(
+            r#"{"reset": {"task": "push-t", "visibility": "shape", "world": "perturbed", "seed": 3}}"#
+        )
+    );
+    // One axis set on the nominal world.
+    assert_ne!(
+        nominal,
+        contact_actions(r#"{"reset": {"task": "push-t", "perturb": "kp_factor=0.7", "seed": 0}}"#)
+    );
+}
+
+#[test]
+fn malformed_worlds_in_a_reset_get_errors_and_the_server_keeps_serving() {
+    let spec = String::from_utf8(pushbench(&["spec"], None).stdout).unwrap();
+    let input = [
+        r#"{"reset": {"task": "push-t", "world": "mars", "seed": 1}}"#.to_string(),
+        r#"{"reset": {"task": "push-t", "world": "perturbed"}}"#.to_string(),
+        r#"{"reset": {"task": "push-t", "perturb": "kp_factor=2", "seed": 1}}"#.to_string(),
+        r#"{"reset": {"task": "push-t", "world": "perturbed", "seed": -1}}"#.to_string(),
+        r#"{"reset": {"task": "push-t", "world": "perturbed", "seed": 1, "embodiment": "franka"}}"#
+            .to_string(),
+        format!(
+            r#"{{"reset": {{"task": "push-t", "world": "perturbed", "seed": 1, "spec": {}}}}}"#,
+            spec.trim()
+        ),
+        r#"{"reset": {"task": "push-t", "world": "perturbed", "seed": 1}}"#.to_string(),
+    ]
+    .join("\n");
+    let r = replies(&["policy", "--controller", "hold"], &input);
+    let error = |i: usize| r[i]["error"].as_str().unwrap_or_default().to_string();
+    assert!(error(0).contains("unknown world \"mars\""), "{}", r[0]);
+    assert!(error(1).contains("needs the episode's seed"), "{}", r[1]);
+    assert!(
+        error(2).contains("kp_factor: 2 is out of range"),
+        "{}",
+        r[2]
+    );
+    assert!(!error(3).is_empty(), "{}", r[3]);
+    assert!(error(4).contains("planar only"), "{}", r[4]);
+    assert!(error(5).contains("without a spec"), "{}", r[5]);
+    assert_eq!(r[6], serde_json::json!({"ok": true}));
+}

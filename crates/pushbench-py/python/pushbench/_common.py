@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Optional
+from typing import Any, Mapping, Optional
 
 import numpy as np
 from gymnasium import spaces
@@ -74,3 +74,19 @@ def goal_seed_from(seed: Optional[int]) -> int:
     """The randomized goal's seed for an explicit episode seed (numpy seeds may exceed 64
     bits; the simulator takes the low 64)."""
     return int(seed) % (1 << 64)
+
+
+def perturb_text(perturb: Any) -> str:
+    """``perturb`` (``None``, a ``{name: value}`` mapping or ``"NAME=VALUE,..."`` text) as
+    the ``--perturb`` text the simulator parses (and checks: a bad name or value raises
+    ``ValueError`` there)."""
+    if perturb is None:
+        return ""
+    if isinstance(perturb, str):
+        return perturb
+    if isinstance(perturb, Mapping):
+        # repr() of a float round-trips exactly, so the simulator gets the very value.
+        return ",".join(f"{name}={float(value)!r}" for name, value in perturb.items())
+    raise TypeError(
+        f"perturb must be a dict of axis values or 'NAME=VALUE,...' text, got {type(perturb).__name__}"
+    )

@@ -23,11 +23,24 @@ class Sim:
         letter: Optional[str] = None,
         random_goal: bool = False,
         max_steps: Optional[int] = None,
+        world: str = "nominal",
+        perturb: str = "",
     ) -> None: ...
     def reset(self, seed: Optional[int] = None) -> F64:
         """gym_pusht's reset with the simulator's own numpy-exact generator."""
-    def reset_to_state(self, state: Sequence[float], goal_seed: Optional[int] = None) -> F64:
-        """A fresh world set to ``[ax, ay, bx, by, theta]`` (gym_pusht's legacy order)."""
+    def reset_to_state(
+        self,
+        state: Sequence[float],
+        goal_seed: Optional[int] = None,
+        world_seed: Optional[int] = None,
+    ) -> F64:
+        """A fresh world set to ``[ax, ay, bx, by, theta]`` (gym_pusht's legacy order);
+        returns the state a controller sees (a perturbed world's, drawn from ``world_seed``)."""
+    def perturbation(self) -> Optional[Dict[str, float]]:
+        """The current episode's drawn perturbation (``None``: gym_pusht's world)."""
+    @property
+    def nominal(self) -> bool:
+        """Whether every episode runs in gym_pusht's world exactly."""
     def step(self, x: float, y: float) -> Tuple[F64, float, bool, bool, Dict[str, object]]:
         """One control step: ``(state, reward, terminated, truncated, info)``."""
     def obs(self) -> F64: ...
@@ -114,6 +127,8 @@ class VecSim:
         obs_size: int = 96,
         num_threads: Optional[int] = None,
         autoreset: bool = True,
+        world: str = "nominal",
+        perturb: str = "",
     ) -> None: ...
     def reset(
         self,

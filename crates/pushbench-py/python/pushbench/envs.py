@@ -16,6 +16,7 @@ from pushbench._common import (
     check_unsupported,
     goal_seed_from,
     observation_space,
+    perturb_text,
 )
 
 _I64_MAX = (1 << 63) - 1
@@ -44,6 +45,20 @@ class PushBenchEnv(gym.Env):
         block_cog, damping: gym_pusht's knobs; only their default ``None`` is accepted.
         observation_width, observation_height: pixel observation size (square), 96.
         visualization_width, visualization_height: ``render()`` size (square), 680.
+        world: ``"nominal"`` (gym_pusht's world, the default) or ``"perturbed"``: every
+            episode runs in a world drawn from its seed (block mass properties, pusher
+            friction, sliding, PD gains, action latency, state noise; docs/perturbed.md),
+            exactly as ``pushbench eval --world perturbed`` runs it.
+        perturb: axes fixed to a value, ``{"pusher_friction": 0.3}`` or
+            ``"pusher_friction=0.3"`` (``--perturb``): in a perturbed world the rest stay
+            drawn, in the nominal world only these change.
+
+    In a perturbed world the ``state`` observation is what a controller sees (with the
+    episode's noise; its actions reach the world ``latency_steps`` late), while ``info``
+    stays the world's truth and carries the episode's ``perturbation`` (a dict of the
+    axes). The episode's seed is ``reset``'s ``seed`` or, seedless, the next value of
+    ``np_random`` (the randomized goal's rule). Pixel and keypoint observations are the
+    world's own.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
@@ -61,6 +76,8 @@ class PushBenchEnv(gym.Env):
         observation_height: int = 96,
         visualization_width: int = 680,
         visualization_height: int = 680,
+        world: str = "nominal",
+        perturb: Any = None,
     ) -> None:
         super().__init__()
         check_obs_type(obs_type)
@@ -79,7 +96,10 @@ class PushBenchEnv(gym.Env):
         self._obs_size = check_square("observation", observation_width, observation_height)
         self._vis_size = check_square("visualization", visualization_width, visualization_height)
 
-        self._sim = _pushbench.Sim(task, letter, bool(random_goal), None)
+        self._sim = _pushbench.Sim(
+            task, letter, bool(random_goal), None, world, perturb_text(perturb)
+        )
+        self.world = world
         self.task = self._sim.task
         self.letter = self._sim.letter
         self.random_goal = bool(random_goal)
@@ -118,17 +138,20 @@ class PushBenchEnv(gym.Env):
                     rng.uniform(-np.pi, np.pi),
                 ]
             )
-        goal_seed = None
-        if self.random_goal:
+        episode_seed = None
+        if self.random_goal or not self._sim.nominal:
             # The episode seed, or (seedless) the next value of the env's stream: the
-            # simulator's own rule, so the vector env draws the same goals.
-            goal_seed = (
+            # simulator's own rule, so the vector env draws the same goals and worlds.
+            episode_seed = (
                 goal_seed_from(seed)
                 if seed is not None
                 else int(self.np_random.integers(0, _I64_MAX))
             )
-        self._sim.reset_to_state(state.tolist(), goal_seed)
-        return self._get_obs(), self._sim.info()
+        goal_seed = episode_seed if self.random_goal else None
+        world_seed = None if self._sim.nominal else episode_seed
+        seen = self._sim.reset_to_state(state.tolist(), goal_seed, world_seed)
+        obs = seen if self.obs_type == "state" else self._get_obs()
+        return obs, self._sim.info()
 
     def step(self, action: Any) -> Tuple[Any, Any, bool, bool, Dict[str, Any]]:
         """One control step (10 physics substeps of the PD-driven pusher) toward ``action``.
@@ -163,7 +186,8 @@ class PushBenchEnv(gym.Env):
     # ----------------------------------------------------------------- extras
 
     def get_obs(self) -> Any:
-        """The current observation (gym_pusht's ``get_obs``)."""
+        """The current observation (gym_pusht's ``get_obs``); in a perturbed world the
+        world's true state (``reset`` and ``step`` return what a controller sees)."""
         return self._get_obs()
 
     @property
@@ -222,9 +246,13 @@ class PushTEnv(PushBenchEnv):
         visualization_width: int = 680,
         visualization_height: int = 680,
         random_goal: bool = False,
+        world: str = "nominal",
+        perturb: Any = None,
     ) -> None:
         super().__init__(
             task="push-t",
+            world=world,
+            perturb=perturb,
             obs_type=obs_type,
             render_mode=render_mode,
             random_goal=random_goal,
@@ -251,9 +279,13 @@ class PushAlphabetEnv(PushBenchEnv):
         observation_height: int = 96,
         visualization_width: int = 680,
         visualization_height: int = 680,
+        world: str = "nominal",
+        perturb: Any = None,
     ) -> None:
         super().__init__(
             task="alphabet",
+            world=world,
+            perturb=perturb,
             letter=letter,
             obs_type=obs_type,
             render_mode=render_mode,

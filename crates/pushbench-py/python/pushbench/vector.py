@@ -14,6 +14,7 @@ from pushbench._common import (
     check_obs_type,
     check_square,
     observation_space,
+    perturb_text,
 )
 
 _U64 = 1 << 64
@@ -59,6 +60,9 @@ class PushBenchVectorEnv(VectorEnv):
         autoreset_mode: ``NEXT_STEP`` (gymnasium's default: an environment that ended is
             reset by the next ``step``, whose action for it is ignored), ``SAME_STEP``
             (``final_obs``/``final_info`` in the info) or ``DISABLED``.
+        world, perturb: as for :class:`pushbench.PushBenchEnv` (each environment's episode
+            draws its world from its own seed; ``info["perturbation"]`` holds one array per
+            axis).
     """
 
     def __init__(
@@ -77,6 +81,8 @@ class PushBenchVectorEnv(VectorEnv):
         num_threads: Optional[int] = None,
         copy: bool = True,
         autoreset_mode: Union[str, AutoresetMode] = AutoresetMode.NEXT_STEP,
+        world: str = "nominal",
+        perturb: Any = None,
     ) -> None:
         check_obs_type(obs_type)
         if render_mode is not None and render_mode != "rgb_array":
@@ -105,7 +111,10 @@ class PushBenchVectorEnv(VectorEnv):
             self._obs_size,
             num_threads,
             self.autoreset_mode == AutoresetMode.NEXT_STEP,
+            world,
+            perturb_text(perturb),
         )
+        self.world = world
         self.num_envs = int(num_envs)
         self.obs_type = obs_type
         self.render_mode = render_mode

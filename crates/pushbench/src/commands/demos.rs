@@ -11,7 +11,7 @@ use pushbench_control::registry;
 use pushbench_demos::{DemosConfig, Format, Keep, TaskKind, registry_factory, run_demos};
 use pushbench_sim::env::Task;
 
-use crate::args::EmbodimentArg;
+use crate::args::{EmbodimentArg, WorldArgs};
 use crate::eval::selection::{SeedRange, parse_letters};
 
 /// Arguments of `pushbench demos`.
@@ -57,6 +57,10 @@ pub struct DemosArgs {
     /// stick on a table in 3-D (frames from its calibrated camera; docs/arms.md).
     #[arg(long, value_enum, default_value = "planar")]
     pub embodiment: EmbodimentArg,
+    /// `--world` and `--perturb`: the frames and states recorded are the world's truth, the
+    /// drawn perturbation of each episode goes into the manifest (docs/perturbed.md).
+    #[command(flatten)]
+    pub world: WorldArgs,
 }
 
 /// Writes the dataset and prints a one-line report.
@@ -97,6 +101,7 @@ pub fn run(args: &DemosArgs) -> anyhow::Result<()> {
     cfg.environment_state = args.env_state;
     cfg.max_steps = args.max_steps;
     cfg.embodiment = args.embodiment.embodiment();
+    cfg.world = args.world.choice(cfg.embodiment)?;
     let bar = if std::io::stdout().is_terminal() {
         let b = ProgressBar::new(0);
         b.set_style(

@@ -3,7 +3,10 @@
 //! gym_pusht's observation format (the real gym_pusht included) can drive it. A reset may
 //! name an arm (`"embodiment": "franka" | "ur5e"`): without a spec the server then builds
 //! that arms world's spec, so an external driver of an arm (e.g. the Python `PushArmEnv`)
-//! gets the controller served for it.
+//! gets the controller served for it. A reset without a spec may also name a perturbed
+//! world (`"world": "perturbed"`, `"perturb": "NAME=VALUE,..."`, `"seed": N`): the spec the
+//! server builds then states that episode's drawn physics as `eval` would (under `full`;
+//! latency and noise are the driver's, between it and its world, and never stated).
 //!
 //! Malformed requests get `{"error": "..."}` and the server keeps serving; end of input
 //! exits 0. Blank lines are not requests and get no reply. Input is read as raw bytes, at
@@ -20,6 +23,7 @@ use pushbench_control::protocol::{self, Reply, Request, ResetRequest};
 use pushbench_control::{Controller, ObsKind, Observation, registry};
 use pushbench_harness::{Embodiment, World};
 use pushbench_sim::env::{EnvConfig, Task};
+use pushbench_sim::perturb::{Overrides, WorldChoice, WorldKind};
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
 use crate::args::{ObsArg, VisibilityArg};
@@ -86,9 +90,19 @@ impl Server {
             }
             None => {
                 let visibility = r.visibility.unwrap_or(self.default_visibility);
-                self.built_spec(embodiment, task, visibility)?
+                let mut spec = self.built_spec(embodiment, task, visibility)?;
+                if let Some(p) = world_of(r, embodiment)? {
+                    let block = pushbench_sim::block::for_task(task).map_err(|e| e.to_string())?;
+                    p.state_in_spec(block, &mut spec);
+                }
+                spec
             }
         };
+        if r.spec.is_some() && (r.world.is_some() || r.perturb.is_some() || r.seed.is_some()) {
+            return Err(
+                "world, perturb and seed shape the spec the server builds: send them without a spec (a spec states its world itself)".into(),
+            );
+        }
         // The one validation boundary, before any controller (or Chipmunk) sees the spec.
         spec.validate().map_err(|e| e.to_string())?;
         if self.controller.is_none() || obs != self.obs {
@@ -189,6 +203,31 @@ fn consistent(r: &ResetRequest, spec: &TaskSpec) -> Result<(), String> {
         ));
     }
     Ok(())
+}
+
+/// The perturbed world a reset without a spec names (None: gym_pusht's): `world` and
+/// `perturb` as `--world`/`--perturb`, drawn for `seed`.
+fn world_of(
+    r: &ResetRequest,
+    embodiment: Embodiment,
+) -> Result<Option<pushbench_sim::perturb::Perturbation>, String> {
+    let kind = match r.world.as_deref() {
+        Some(w) => WorldKind::parse(w).map_err(|e| e.to_string())?,
+        None => WorldKind::Nominal,
+    };
+    let overrides =
+        Overrides::parse(r.perturb.as_deref().unwrap_or("")).map_err(|e| e.to_string())?;
+    let choice = WorldChoice { kind, overrides };
+    if choice.is_nominal() {
+        return Ok(None);
+    }
+    if embodiment != Embodiment::Planar {
+        return Err("perturbed worlds are planar only so far (embodiment planar)".into());
+    }
+    let seed = r
+        .seed
+        .ok_or("a perturbed world needs the episode's seed (\"seed\": N)")?;
+    Ok(choice.perturbation(seed))
 }
 
 /// The task a reset names.

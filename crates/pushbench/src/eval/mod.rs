@@ -28,10 +28,9 @@ use pushbench_sim::env::{EnvConfig, Task};
 use self::pool::{RunPlan, VideoMode, VideoPlan};
 use self::selection::SeedRange;
 use self::summary::{RunConfig, Summary};
-use crate::args::{EmbodimentArg, ObsArg, VisibilityArg, WorldArg, parse_overrides};
+use crate::args::{EmbodimentArg, ObsArg, VisibilityArg, WorldArgs};
 use crate::figures;
 use crate::output::gif::DEFAULT_VIDEO_SIZE_PX;
-use pushbench_sim::perturb::{Overrides, WorldChoice};
 
 /// Most episodes one run accepts (each result is kept in memory until the end).
 pub const MAX_EPISODES: u64 = 1_000_000;
@@ -81,15 +80,9 @@ pub struct RunArgs {
     /// stick on a table in 3-D (MuJoCo; docs/arms.md).
     #[arg(long, value_enum, default_value = "planar")]
     pub embodiment: EmbodimentArg,
-    /// The world: gym_pusht's (nominal), or one drawn per episode from its seed (perturbed:
-    /// block centre of gravity and moment, pusher friction, sliding, PD gains, latency,
-    /// state noise; docs/perturbed.md).
-    #[arg(long, value_enum, default_value = "nominal")]
-    pub world: WorldArg,
-    /// Fix perturbation axes, NAME=VALUE[,NAME=VALUE] (e.g. pusher_friction=0.3,latency_steps=0):
-    /// in a perturbed world the rest stay drawn; in the nominal world only these change.
-    #[arg(long, value_parser = parse_overrides)]
-    pub perturb: Option<Overrides>,
+    /// `--world` and `--perturb`.
+    #[command(flatten)]
+    pub world: WorldArgs,
     /// lerobot:PATH only: environments per inference batch (lerobot-eval's
     /// --eval.batch_size) [default: min(50, seeds)].
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=4096))]
@@ -161,13 +154,7 @@ pub fn evaluate(sel: &Selection, args: &RunArgs) -> anyhow::Result<Evaluation> {
         World::new(args.embodiment.embodiment(), EnvConfig::benchmark(task))
             .with_context(|| format!("building the {} world", task_name(task)))?;
     }
-    let world = WorldChoice {
-        kind: args.world.kind(),
-        overrides: args.perturb.clone().unwrap_or_default(),
-    };
-    if !world.is_nominal() && args.embodiment.embodiment() != Embodiment::Planar {
-        bail!("--world perturbed and --perturb are planar only so far (--embodiment planar)");
-    }
+    let world = args.world.choice(args.embodiment.embodiment())?;
     if args.video != VideoMode::None && args.out.is_none() {
         bail!(
             "--video {} needs --out DIR (videos go to DIR/videos/)",
