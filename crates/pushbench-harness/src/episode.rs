@@ -384,8 +384,8 @@ pub fn observe(world: &mut World, kind: ObsKind, camera_size_px: usize) -> Obser
     }
 }
 
-/// [`observe`] through `channel`: a state observation with the channel's noise (vision
-/// frames pass unchanged).
+/// [`observe`] through `channel`: a state observation with the channel's noise, a camera
+/// frame through the channel's camera (the world's own frame for recordings is untouched).
 pub fn observe_through(
     world: &mut World,
     channel: &mut Channel,
@@ -394,7 +394,7 @@ pub fn observe_through(
 ) -> Observation {
     match observe(world, kind, camera_size_px) {
         Observation::State(s) => Observation::State(channel.state(s)),
-        other => other,
+        Observation::Pixels(frame) => Observation::Pixels(channel.image(frame)),
     }
 }
 
@@ -533,6 +533,77 @@ mod tests {
         let mut log = Log::default();
         run_episode_in(&mut c, key(), &opts, choice, Some(&mut log)).unwrap();
         (log.0.iter().map(|m| m.2).collect(), c)
+    }
+
+    /// The camera frames a vision controller was shown.
+    struct Frames(Vec<pushbench_sim::render::Rgb8Image>);
+
+    impl Controller for Frames {
+        fn reset(&mut self, _spec: &TaskSpec) -> Result<(), ControlError> {
+            Ok(())
+        }
+        fn act(&mut self, obs: &Observation) -> Result<Action, ControlError> {
+            if let Observation::Pixels(f) = obs {
+                self.0.push(f.clone());
+            }
+            Ok([300.0, 250.0 + 10.0 * self.0.len() as f64])
+        }
+    }
+
+    /// The world's own camera frames (hook).
+    #[derive(Default)]
+    struct Truth(Vec<pushbench_sim::render::Rgb8Image>);
+
+    impl StepHook for Truth {
+        fn observe(&mut self, env: &mut World, _moment: &Moment<'_>) {
+            self.0.push(env.observation_frame(96));
+        }
+    }
+
+    /// The frames a vision controller saw and the world's own, over a short episode.
+    fn frames(choice: &WorldChoice) -> (Vec<pushbench_sim::render::Rgb8Image>, Truth) {
+        let opts = EpisodeOptions {
+            obs: ObsKind::Vision,
+            max_steps: Some(4),
+            ..EpisodeOptions::state()
+        };
+        let (mut c, mut truth) = (Frames(Vec::new()), Truth::default());
+        run_episode_in(&mut c, key(), &opts, choice, Some(&mut truth)).unwrap();
+        (c.0, truth)
+    }
+
+    #[test]
+    fn a_vision_controller_sees_the_perturbed_camera_while_the_world_keeps_its_frames() {
+        let (nominal, truth) = frames(&WorldChoice::nominal());
+        assert_eq!(
+            nominal[..],
+            truth.0[..nominal.len()],
+            "gym_pusht's camera is the truth"
+        );
+        let (zeroed, _) = frames(&world_with("camera_scale=1,image_noise_levels=0"));
+        assert_eq!(zeroed, nominal, "nominal camera axes: bit for bit");
+        let (shifted, truth) = frames(&world_with("camera_shift_x_px=1"));
+        assert_eq!(
+            truth.0[..shifted.len()],
+            nominal[..],
+            "recordings stay the truth"
+        );
+        for (s, n) in shifted.iter().zip(&nominal) {
+            // Every column moved one px right (the first repeats the edge).
+            for y in 0..96 {
+                for x in 1..96 {
+                    let (i, j) = ((y * 96 + x) * 3, (y * 96 + x - 1) * 3);
+                    assert_eq!(s.data[i..i + 3], n.data[j..j + 3], "({x}, {y})");
+                }
+            }
+        }
+        let (noisy, _) = frames(&world_with("image_noise_levels=3"));
+        assert_eq!(
+            noisy,
+            frames(&world_with("image_noise_levels=3")).0,
+            "seeded"
+        );
+        assert_ne!(noisy, nominal);
     }
 
     #[test]

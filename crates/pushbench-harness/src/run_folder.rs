@@ -232,15 +232,17 @@ pub fn parse_csv(text: &str) -> Result<Vec<EpisodeRow>, String> {
     if header.is_empty() {
         return Err("empty file".into());
     }
-    let axes = Axis::ALL.iter().map(|a| a.name());
-    let perturbed = header.len() > CSV_HEADER.len();
+    // A run written before later axes existed has the first of them (those appended since
+    // read as nominal).
+    let n_axes = header.len().saturating_sub(CSV_HEADER.len());
+    let perturbed = n_axes > 0;
     let expected: Vec<&str> = CSV_HEADER
         .into_iter()
-        .chain(axes.filter(|_| perturbed))
+        .chain(Axis::ALL.iter().take(n_axes).map(|a| a.name()))
         .collect();
     if header.iter().ne(expected.iter().copied()) {
         return Err(format!(
-            "unexpected header {:?} (expected {CSV_HEADER:?}, optionally followed by the perturbation axes)",
+            "unexpected header {:?} (expected {CSV_HEADER:?}, optionally followed by the perturbation axes in their order)",
             header.iter().collect::<Vec<_>>()
         ));
     }
@@ -371,12 +373,33 @@ mod tests {
             text.lines()
                 .nth(2)
                 .unwrap()
-                .ends_with(",0,0,1,0,0,1,1,0,0,0"),
+                .ends_with(",0,0,1,0,0,1,1,0,0,0,0,0,1,0,1,1,1,0"),
             "{text}"
         );
         assert_eq!(parse_csv(&text).unwrap(), rows);
+        // A run written before the vision axes (their ten columns) reads them as nominal.
+        let ten: Vec<String> = text
+            .lines()
+            .map(|l| {
+                l.split(',')
+                    .take(CSV_HEADER.len() + 10)
+                    .collect::<Vec<_>>()
+                    .join(",")
+            })
+            .collect();
+        let old = parse_csv(&(ten.join("\n") + "\n")).unwrap();
+        let mut want = rows[0].perturbation.unwrap();
+        for &axis in Axis::VISION {
+            want.set(axis, axis.info().nominal);
+        }
+        assert_eq!(old[0].perturbation, Some(want));
+        assert_eq!(old[1].perturbation, Some(Perturbation::nominal()));
         // A bad axis value names the line and the axis.
-        let bad = text.replacen(",0,0,1,0,0,1,1,0,0,0", ",0,0,1,0,0,1,1,9,0,0", 1);
+        let bad = text.replacen(
+            ",0,0,1,0,0,1,1,0,0,0,0,0,1,0,1,1,1,0",
+            ",0,0,1,0,0,1,1,9,0,0,0,0,1,0,1,1,1,0",
+            1,
+        );
         let err = parse_csv(&bad).unwrap_err();
         assert!(
             err.contains("line 3") && err.contains("latency_steps"),

@@ -16,6 +16,14 @@
 //! | `kp_factor`, `kv_factor` | U[0.7, 1.3] each | 1 | the pusher's PD gains kp (1/s²) and kv (1/s) |
 //! | `latency_steps` | {0, 1, 2} | 0 | an action reaches the world this many control steps late |
 //! | `obs_noise_px`, `obs_noise_deg` | fixed 1 px, 0.5° | 0 | Gaussian noise (σ) on the state observation's positions and angle |
+//! | `camera_shift_x_px`, `camera_shift_y_px` | U[−2, 2] px each | 0 | the camera frame moves: a feature is seen this many px right / down |
+//! | `camera_scale` | U[0.98, 1.02] | 1 | the camera zooms about the frame's centre by this factor |
+//! | `brightness_levels` | U[−20, 20] | 0 | added to every channel, 8-bit levels |
+//! | `color_gain_r`, `_g`, `_b` | U[0.9, 1.1] each | 1 | each channel multiplied by its gain |
+//! | `image_noise_levels` | fixed 3 | 0 | Gaussian sensor noise (σ, 8-bit levels) on every channel of every pixel |
+//!
+//! The vision axes (the last eight, drawn after the others so every earlier axis keeps its
+//! draw) change only the camera frame a vision controller is given (`--obs vision`).
 //!
 //! The block's mass stays (non-uniform density moves the centre of gravity, not the mass).
 //! The damping range: a block sliding at 100 px/s coasts v·τ ≤ 5 px once the pusher leaves
@@ -48,6 +56,8 @@ use crate::world::World;
 const DRAW_TAG: u128 = 0x0070_6572_7475_7262 << 64;
 /// The seed tag of the observation-noise stream ("obsnoise").
 const NOISE_TAG: u128 = 0x6f62_736e_6f69_7365 << 64;
+/// The seed tag of the camera's sensor-noise stream ("imgnoise").
+const IMAGE_NOISE_TAG: u128 = 0x696d_676e_6f69_7365 << 64;
 
 /// One perturbed quantity (the names are `--perturb`'s and the `episodes.csv` columns').
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -72,6 +82,22 @@ pub enum Axis {
     ObsNoisePx,
     /// Standard deviation of the noise on the observed block angle, degrees.
     ObsNoiseDeg,
+    /// Camera shift: a feature appears this many px further right in the frame.
+    CameraShiftXPx,
+    /// Camera shift: a feature appears this many px further down in the frame.
+    CameraShiftYPx,
+    /// Camera zoom about the frame's centre (1: gym_pusht's).
+    CameraScale,
+    /// Brightness offset on every channel, 8-bit levels (of 255).
+    BrightnessLevels,
+    /// Gain on the red channel.
+    ColorGainR,
+    /// Gain on the green channel.
+    ColorGainG,
+    /// Gain on the blue channel.
+    ColorGainB,
+    /// σ of the Gaussian sensor noise on each channel of each pixel, 8-bit levels.
+    ImageNoiseLevels,
 }
 
 /// What an axis is: its name, the range of its draw, the values `--perturb` accepts and its
@@ -92,7 +118,7 @@ pub struct AxisInfo {
 
 impl Axis {
     /// Every axis, in the order of the draw and of the `episodes.csv` columns.
-    pub const ALL: [Axis; 10] = [
+    pub const ALL: [Axis; 18] = [
         Axis::CogOffsetFrac,
         Axis::CogOffsetAngleRad,
         Axis::MomentFactor,
@@ -103,7 +129,19 @@ impl Axis {
         Axis::LatencySteps,
         Axis::ObsNoisePx,
         Axis::ObsNoiseDeg,
+        Axis::CameraShiftXPx,
+        Axis::CameraShiftYPx,
+        Axis::CameraScale,
+        Axis::BrightnessLevels,
+        Axis::ColorGainR,
+        Axis::ColorGainG,
+        Axis::ColorGainB,
+        Axis::ImageNoiseLevels,
     ];
+
+    /// The axes of the camera frame, the last eight of [`Axis::ALL`] (they change only what
+    /// a vision controller sees).
+    pub const VISION: &'static [Axis] = Axis::ALL.split_at(10).1;
 
     /// The axis's name, ranges and nominal value (see the module docs for their meaning).
     pub fn info(self) -> AxisInfo {
@@ -119,6 +157,20 @@ impl Axis {
             Axis::LatencySteps => ("latency_steps", [0.0, 2.0], [0.0, 4.0], 0.0, true),
             Axis::ObsNoisePx => ("obs_noise_px", [1.0, 1.0], [0.0, 5.0], 0.0, false),
             Axis::ObsNoiseDeg => ("obs_noise_deg", [0.5, 0.5], [0.0, 5.0], 0.0, false),
+            Axis::CameraShiftXPx => ("camera_shift_x_px", [-2.0, 2.0], [-8.0, 8.0], 0.0, false),
+            Axis::CameraShiftYPx => ("camera_shift_y_px", [-2.0, 2.0], [-8.0, 8.0], 0.0, false),
+            Axis::CameraScale => ("camera_scale", [0.98, 1.02], [0.9, 1.1], 1.0, false),
+            Axis::BrightnessLevels => (
+                "brightness_levels",
+                [-20.0, 20.0],
+                [-60.0, 60.0],
+                0.0,
+                false,
+            ),
+            Axis::ColorGainR => ("color_gain_r", [0.9, 1.1], [0.5, 1.5], 1.0, false),
+            Axis::ColorGainG => ("color_gain_g", [0.9, 1.1], [0.5, 1.5], 1.0, false),
+            Axis::ColorGainB => ("color_gain_b", [0.9, 1.1], [0.5, 1.5], 1.0, false),
+            Axis::ImageNoiseLevels => ("image_noise_levels", [3.0, 3.0], [0.0, 20.0], 0.0, false),
         };
         AxisInfo {
             name,
@@ -198,6 +250,36 @@ pub struct Perturbation {
     pub obs_noise_px: f64,
     /// σ of the noise on the observed block angle, degrees.
     pub obs_noise_deg: f64,
+    /// The camera frame's shift along x (right), px of the frame: a feature appears this
+    /// much further right (absent in files written before the vision axes: 0).
+    #[serde(default)]
+    pub camera_shift_x_px: f64,
+    /// The camera frame's shift along y (down), px of the frame.
+    #[serde(default)]
+    pub camera_shift_y_px: f64,
+    /// The camera's zoom about the frame's centre (1: none).
+    #[serde(default = "one")]
+    pub camera_scale: f64,
+    /// Brightness offset on every channel, 8-bit levels.
+    #[serde(default)]
+    pub brightness_levels: f64,
+    /// Gain on the red channel.
+    #[serde(default = "one")]
+    pub color_gain_r: f64,
+    /// Gain on the green channel.
+    #[serde(default = "one")]
+    pub color_gain_g: f64,
+    /// Gain on the blue channel.
+    #[serde(default = "one")]
+    pub color_gain_b: f64,
+    /// σ of the Gaussian sensor noise on each channel of each pixel, 8-bit levels.
+    #[serde(default)]
+    pub image_noise_levels: f64,
+}
+
+/// serde's default of a factor: 1.
+fn one() -> f64 {
+    1.0
 }
 
 /// The block's mass properties in a perturbed world.
@@ -225,6 +307,14 @@ impl Perturbation {
             latency_steps: 0,
             obs_noise_px: 0.0,
             obs_noise_deg: 0.0,
+            camera_shift_x_px: 0.0,
+            camera_shift_y_px: 0.0,
+            camera_scale: 0.0,
+            brightness_levels: 0.0,
+            color_gain_r: 0.0,
+            color_gain_g: 0.0,
+            color_gain_b: 0.0,
+            image_noise_levels: 0.0,
         };
         for axis in Axis::ALL {
             p.set(axis, axis.info().nominal);
@@ -268,6 +358,14 @@ impl Perturbation {
             Axis::LatencySteps => f64::from(self.latency_steps),
             Axis::ObsNoisePx => self.obs_noise_px,
             Axis::ObsNoiseDeg => self.obs_noise_deg,
+            Axis::CameraShiftXPx => self.camera_shift_x_px,
+            Axis::CameraShiftYPx => self.camera_shift_y_px,
+            Axis::CameraScale => self.camera_scale,
+            Axis::BrightnessLevels => self.brightness_levels,
+            Axis::ColorGainR => self.color_gain_r,
+            Axis::ColorGainG => self.color_gain_g,
+            Axis::ColorGainB => self.color_gain_b,
+            Axis::ImageNoiseLevels => self.image_noise_levels,
         }
     }
 
@@ -284,6 +382,14 @@ impl Perturbation {
             Axis::LatencySteps => self.latency_steps = value as u32,
             Axis::ObsNoisePx => self.obs_noise_px = value,
             Axis::ObsNoiseDeg => self.obs_noise_deg = value,
+            Axis::CameraShiftXPx => self.camera_shift_x_px = value,
+            Axis::CameraShiftYPx => self.camera_shift_y_px = value,
+            Axis::CameraScale => self.camera_scale = value,
+            Axis::BrightnessLevels => self.brightness_levels = value,
+            Axis::ColorGainR => self.color_gain_r = value,
+            Axis::ColorGainG => self.color_gain_g = value,
+            Axis::ColorGainB => self.color_gain_b = value,
+            Axis::ImageNoiseLevels => self.image_noise_levels = value,
         }
     }
 
@@ -374,6 +480,19 @@ impl Perturbation {
     /// draw's).
     pub fn noise_stream(seed: u64) -> NumpyRng {
         NumpyRng::from_seed(u128::from(seed) ^ NOISE_TAG)
+    }
+
+    /// The camera's sensor-noise stream of episode `seed` (its own, beside the state
+    /// noise's).
+    pub fn image_noise_stream(seed: u64) -> NumpyRng {
+        NumpyRng::from_seed(u128::from(seed) ^ IMAGE_NOISE_TAG)
+    }
+
+    /// Whether the camera frame is gym_pusht's: every vision axis at its nominal value.
+    pub fn camera_is_nominal(&self) -> bool {
+        Axis::VISION
+            .iter()
+            .all(|&a| self.get(a) == a.info().nominal)
     }
 }
 

@@ -61,6 +61,88 @@ fn the_nominal_perturbation_is_gym_pushts_world_bit_for_bit() {
 }
 
 #[test]
+fn the_vision_axes_come_last_and_leave_every_earlier_draw_as_it_was() {
+    // The first ten axes of seeds 0, 3 and 41 as drawn before the vision axes existed
+    // (`rollout --world perturbed`'s first line at commit fbbed7b).
+    let before: [(u64, [f64; 10]); 3] = [
+        (
+            0,
+            [
+                0.140041793227537,
+                1.292948218810258,
+                1.0868678284291424,
+                0.10152032509018678,
+                0.026886228543303883,
+                1.1957109899035085,
+                1.0068996834083028,
+                2.0,
+                1.0,
+                0.5,
+            ],
+        ),
+        (
+            3,
+            [
+                0.004040746335290107,
+                5.081110302204189,
+                0.8906195161344422,
+                0.29077003454443323,
+                0.04732828981754389,
+                1.2228385056869713,
+                0.9927806989516593,
+                2.0,
+                1.0,
+                0.5,
+            ],
+        ),
+        (
+            41,
+            [
+                0.0848657740317656,
+                0.7173605891095677,
+                1.2026860606125793,
+                0.21981465302400433,
+                0.01648000412655692,
+                1.0068091034128044,
+                1.2869909350278337,
+                2.0,
+                1.0,
+                0.5,
+            ],
+        ),
+    ];
+    for (seed, values) in before {
+        let p = Perturbation::draw(seed);
+        for (axis, want) in Axis::ALL.iter().zip(values) {
+            assert_eq!(
+                p.get(*axis).to_bits(),
+                want.to_bits(),
+                "{} at seed {seed}",
+                axis.name()
+            );
+        }
+        let vision: Vec<&str> = Axis::VISION.iter().map(|a| a.name()).collect();
+        assert_eq!(
+            vision,
+            [
+                "camera_shift_x_px",
+                "camera_shift_y_px",
+                "camera_scale",
+                "brightness_levels",
+                "color_gain_r",
+                "color_gain_g",
+                "color_gain_b",
+                "image_noise_levels"
+            ],
+            "the vision axes, the last ones"
+        );
+        assert!(!p.camera_is_nominal(), "seed {seed} draws a camera");
+        assert_eq!(p.image_noise_levels, 3.0, "fixed, not drawn");
+    }
+    assert!(Perturbation::nominal().camera_is_nominal());
+}
+
+#[test]
 fn a_draw_is_reproducible_differs_across_seeds_and_stays_in_range() {
     assert_eq!(Perturbation::draw(5), Perturbation::draw(5));
     assert_ne!(Perturbation::draw(5), Perturbation::draw(6));

@@ -4,7 +4,7 @@ mod common;
 
 use common::{deterministic, pushbench, scratch, summary};
 
-const AXES: [&str; 10] = [
+const AXES: [&str; 18] = [
     "cog_offset_frac",
     "cog_offset_angle_rad",
     "moment_factor",
@@ -15,6 +15,14 @@ const AXES: [&str; 10] = [
     "latency_steps",
     "obs_noise_px",
     "obs_noise_deg",
+    "camera_shift_x_px",
+    "camera_shift_y_px",
+    "camera_scale",
+    "brightness_levels",
+    "color_gain_r",
+    "color_gain_g",
+    "color_gain_b",
+    "image_noise_levels",
 ];
 
 #[test]
@@ -54,7 +62,7 @@ fn a_perturbed_eval_writes_the_drawn_values_and_records_the_world() {
     let mut frictions = Vec::new();
     for line in &lines[1..] {
         let cells: Vec<&str> = line.split(',').collect();
-        assert_eq!(cells.len(), 19, "{line}");
+        assert_eq!(cells.len(), 9 + AXES.len(), "{line}");
         assert_eq!(cells[9 + 7], "1", "latency fixed: {line}");
         assert_eq!((cells[9 + 8], cells[9 + 9]), ("1", "0.5"), "{line}");
         let mu: f64 = cells[9 + 3].parse().unwrap();

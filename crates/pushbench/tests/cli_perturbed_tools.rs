@@ -133,7 +133,7 @@ fn a_perturbed_rollout_draws_the_world_eval_draws() {
         lines[0]["perturbation"],
         states["episodes"][0]["perturbation"]
     );
-    assert_eq!(lines[0]["perturbation"].as_object().unwrap().len(), 10);
+    assert_eq!(lines[0]["perturbation"].as_object().unwrap().len(), 18);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
