@@ -67,7 +67,8 @@ pub struct ShapeSpec {
 pub struct TaskSpec {
     /// `push-t` or `alphabet`.
     pub task: String,
-    /// The letter of an alphabet task.
+    /// The letter of an alphabet task; `blind` withholds it (a name is a lookup away from
+    /// the shape, which `blind` withholds too).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub letter: Option<String>,
     /// The visibility level this spec was redacted to.
@@ -161,7 +162,10 @@ impl TaskSpec {
         let block = block::for_task(task)?;
         let mut spec = TaskSpec {
             task: task.kind_name().to_string(),
-            letter: task.letter().map(|c| c.to_string()),
+            letter: task
+                .letter()
+                .filter(|_| visibility != Visibility::Blind)
+                .map(|c| c.to_string()),
             visibility,
             goal,
             success_coverage: task.success_coverage(),
@@ -208,7 +212,8 @@ impl TaskSpec {
         TaskSpec::new(&EnvConfig::benchmark(task), DEFAULT_GOAL, visibility)
     }
 
-    /// The task this spec describes.
+    /// The task this spec describes (an error for a `blind` alphabet spec: it withholds the
+    /// letter).
     pub fn task(&self) -> Result<Task, SimError> {
         match self.task.as_str() {
             "push-t" => Ok(Task::PushT),

@@ -6,7 +6,9 @@
 //! Chipmunk (Debian's libchipmunk is a debug build: `cpAssertHard` ends the process on a
 //! non-finite velocity). The rules:
 //!
-//! - `task`/`letter`: `push-t` without a letter, or `alphabet` with one of A–Z.
+//! - `task`/`letter`: `push-t` without a letter, or `alphabet` with one of A–Z or none (the
+//!   name withheld: `blind` always withholds it, and a spec whose shape a controller recovered
+//!   from pixels under `blind` has none).
 //! - The fields a visibility level withholds are absent (`shape` states no physics, `blind`
 //!   no geometry either).
 //! - `goal`, `arena`, `center_of_gravity`, vertices: finite and within
@@ -206,7 +208,15 @@ impl TaskSpec {
     /// Checks every field (see the module docs of `validate.rs`): `Ok` means any controller
     /// and any model of the world can take this spec. The error names the field.
     pub fn validate(&self) -> Result<(), SimError> {
-        self.task().map_err(|e| bad("task/letter", e))?;
+        match (self.task.as_str(), self.visibility, &self.letter) {
+            ("alphabet", _, None) => {}
+            ("alphabet", Visibility::Blind, Some(_)) => {
+                return Err(bad("letter", "blind withholds the letter's name"));
+            }
+            _ => {
+                self.task().map_err(|e| bad("task/letter", e))?;
+            }
+        }
         if self.task == "push-t" && self.letter.is_some() {
             return Err(bad("letter", "push-t takes no letter"));
         }

@@ -118,9 +118,19 @@ fn spec_redaction_by_visibility() {
     let blind =
         serde_json::to_value(TaskSpec::for_task(Task::Alphabet('B'), Visibility::Blind).unwrap())
             .unwrap();
-    for key in ["shape", "pusher_radius", "mass", "moment"] {
+    for key in ["letter", "shape", "pusher_radius", "mass", "moment"] {
         assert!(blind.get(key).is_none(), "blind spec leaks {key}");
     }
+    // Nothing in it names the letter: a name is a lookup away from the shape.
+    assert_eq!(blind["task"], "alphabet");
+    assert!(!blind.to_string().contains("\"B\""), "{blind}");
+    let withheld: TaskSpec = serde_json::from_value(blind.clone()).unwrap();
+    withheld.validate().unwrap();
+    let mut named = withheld.clone();
+    named.letter = Some("B".into());
+    let e = named.validate().unwrap_err().to_string();
+    assert!(e.contains("blind withholds the letter"), "{e}");
+    assert_eq!(shape["letter"], "B", "shape names it");
     for key in ["goal", "success_coverage", "max_steps", "arena"] {
         assert!(
             blind.get(key).is_some(),

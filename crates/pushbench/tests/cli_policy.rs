@@ -380,3 +380,40 @@ fn malformed_worlds_in_a_reset_get_errors_and_the_server_keeps_serving() {
     assert!(error(5).contains("without a spec"), "{}", r[5]);
     assert_eq!(r[6], serde_json::json!({"ok": true}));
 }
+
+#[test]
+fn a_blind_spec_withholds_the_letter_and_a_reset_may_still_name_it() {
+    let spec = String::from_utf8(
+        pushbench(
+            &[
+                "spec",
+                "--task",
+                "alphabet",
+                "--letter",
+                "B",
+                "--visibility",
+                "blind",
+            ],
+            None,
+        )
+        .stdout,
+    )
+    .unwrap();
+    let v: serde_json::Value = serde_json::from_str(&spec).unwrap();
+    assert!(
+        v.get("letter").is_none() && !spec.contains("\"B\""),
+        "{spec}"
+    );
+    let spec = spec.trim();
+    let input = [
+        format!(r#"{{"reset": {{"task": "alphabet", "visibility": "blind", "spec": {spec}}}}}"#),
+        format!(r#"{{"reset": {{"task": "alphabet", "letter": "B", "spec": {spec}}}}}"#),
+        r#"{"reset": {"task": "alphabet", "letter": "B", "visibility": "blind"}}"#.to_string(),
+    ]
+    .join("\n");
+    let r = replies(&["policy", "--controller", "hold"], &input);
+    assert!(
+        r.iter().all(|x| x == &serde_json::json!({"ok": true})),
+        "{r:?}"
+    );
+}

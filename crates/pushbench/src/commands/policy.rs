@@ -71,7 +71,6 @@ impl Server {
             Some(o) => ObsKind::parse(o).map_err(|e| e.to_string())?,
             None => self.default_obs,
         };
-        let task = task_of(r)?;
         let spec_embodiment = r.spec.as_ref().and_then(|s| s.embodiment.as_deref());
         let embodiment = match r.embodiment.as_deref().or(spec_embodiment) {
             Some(name) => Embodiment::parse(name).map_err(|e| e.to_string())?,
@@ -89,6 +88,7 @@ impl Server {
                 s.clone()
             }
             None => {
+                let task = task_of(r)?;
                 let visibility = r.visibility.unwrap_or(self.default_visibility);
                 let mut spec = self.built_spec(embodiment, task, visibility)?;
                 if let Some(p) = world_of(r, embodiment)? {
@@ -187,7 +187,9 @@ fn consistent(r: &ResetRequest, spec: &TaskSpec) -> Result<(), String> {
             r.task, spec.task
         ));
     }
-    if spec.letter != r.letter {
+    // `blind` withholds the letter's name: a reset may name it, its spec does not.
+    let withheld = spec.visibility == Visibility::Blind && spec.letter.is_none();
+    if spec.letter != r.letter && !withheld {
         return Err(format!(
             "the reset names letter {:?} but its spec is for {:?}",
             r.letter, spec.letter
