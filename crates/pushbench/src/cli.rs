@@ -4,7 +4,7 @@ use clap::{Parser, Subcommand};
 
 use crate::commands::{
     arm, bench, curriculum, demos, eval, perception, policy, render, report, results, rollout,
-    serve, soak, spec,
+    serve, soak, spec, sweep,
 };
 
 /// Push-T and Push-Alphabet: a faithful, fast gym_pusht world, procedural controllers and
@@ -39,6 +39,9 @@ pub enum Command {
     Soak(soak::SoakArgs),
     /// Evaluate a controller: the paper's table (with no arguments: Push-T, seeds 0..199).
     Eval(eval::EvalArgs),
+    /// One eval per (controller, value) of a perturbation axis: sweep.json, sweep.png and a
+    /// table (without --axis: every axis, for contact and mpc).
+    Sweep(sweep::SweepArgs),
     /// Redraw the figures of an `eval --out DIR` run and print its table.
     Report(report::ReportArgs),
     /// Quick alphabet run on a few letters, on practice seeds (1000000.., never an exam's);
@@ -72,6 +75,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Bench(args) => bench::run(&args),
         Command::Soak(args) => soak::run(&args),
         Command::Eval(args) => eval::run(&args),
+        Command::Sweep(args) => sweep::run(&args),
         Command::Report(args) => report::run(&args),
         Command::Practice(args) => curriculum::practice(&args),
         Command::Exam(args) => curriculum::exam(&args),

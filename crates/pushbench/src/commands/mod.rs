@@ -16,3 +16,4 @@ pub mod rollout;
 pub mod serve;
 pub mod soak;
 pub mod spec;
+pub mod sweep;

@@ -102,6 +102,26 @@ pub struct Selection {
     pub seeds: SeedRange,
 }
 
+impl Selection {
+    /// `push-t` or `alphabet`.
+    pub fn task_name(&self) -> &'static str {
+        if self.letters.is_some() {
+            "alphabet"
+        } else {
+            "push-t"
+        }
+    }
+
+    /// The letters as text (none for Push-T).
+    pub fn letter_names(&self) -> Vec<String> {
+        self.letters
+            .iter()
+            .flatten()
+            .map(|c| c.to_string())
+            .collect()
+    }
+}
+
 /// A finished evaluation.
 #[derive(Debug, Clone)]
 pub struct Evaluation {
@@ -214,19 +234,10 @@ pub fn evaluate(sel: &Selection, args: &RunArgs) -> anyhow::Result<Evaluation> {
         }
         None => (pool::run(&plan)?, None),
     };
-    let task_kind = if sel.letters.is_some() {
-        "alphabet"
-    } else {
-        "push-t"
-    };
+    let task_kind = sel.task_name();
     let config = RunConfig {
         task: task_kind.to_string(),
-        letters: sel
-            .letters
-            .iter()
-            .flatten()
-            .map(|c| c.to_string())
-            .collect(),
+        letters: sel.letter_names(),
         seeds: sel.seeds.to_string(),
         controller,
         obs: lerobot_run

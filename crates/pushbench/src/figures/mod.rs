@@ -1,5 +1,5 @@
-//! Figures: the tile sheet of final states, the per-letter chart, the curriculum plot and
-//! the letters contact sheet; plus the plotters set-up they share.
+//! Figures: the tile sheet of final states, the per-letter chart, the curriculum plot, the
+//! letters contact sheet and the perturbation sweep; plus the plotters set-up they share.
 //!
 //! Charts are drawn with plotters into an RGB buffer (DejaVu Sans, embedded, for text);
 //! tiles come from the environment's renderer via `pushbench_harness::frames`. Every PNG is
@@ -8,6 +8,7 @@
 pub mod history_chart;
 pub mod letters;
 pub mod letters_chart;
+pub mod sweep_chart;
 pub mod tiles;
 
 use std::fmt::Display;
