@@ -34,7 +34,8 @@ use pushbench_planar::push_model::Inertia;
 use pushbench_planar::pusher::PusherState;
 use pushbench_sim::spec::{TaskSpec, Visibility};
 
-use crate::model::identify::{IdentifyConfig, ReplayFit, Sample, SlideId};
+use crate::model::identify::pusher_gains::DRIVE_REFITS_AT;
+use crate::model::identify::{IdentifyConfig, PusherId, ReplayFit, Sample, SlideId};
 use crate::model::shape::BlockShape;
 use crate::{Action, ControlError, Controller, Observation};
 use face_pushes::ContactLibrary;
@@ -86,8 +87,22 @@ struct Episode {
     arena: Arena,
     action_bounds: [f64; 4],
     phase: Phase,
-    /// Last observation, action sent, and the model's prediction of its outcome.
+    /// Last observation, the target the world applies in the step after it (the action
+    /// sent, or under latency an earlier one), and the model's prediction of the outcome.
     last: Option<(ModelState, Point, ModelState)>,
+    /// The pusher's observed positions and the actions sent: the action latency (never
+    /// stated) and, when the spec withholds them, the PD gains are fitted to them.
+    drive: PusherId,
+    /// Whether the spec states the PD gains, dt and substeps.
+    gains_given: bool,
+    /// Whether the drive's latency is identified: in the planar worlds (an arm's tip lags
+    /// its reference through the arm's dynamics, which a step delay does not describe).
+    fit_latency: bool,
+    /// How far (px) an observed pusher position may miss the drive's prediction before the
+    /// drive and the latency are refitted.
+    tracking_tolerance_px: f64,
+    /// Control steps so far.
+    steps: u32,
     /// Whether the last modelled step had the disc on the block.
     last_contact: bool,
     /// Online estimate of the withheld mass distribution (`None` when the spec gives it).
@@ -227,10 +242,19 @@ impl Episode {
             action_bounds: spec.arena,
             phase: Phase::Plan,
             last: None,
+            drive: PusherId::default(),
+            gains_given: spec.pd_gains.is_some() && spec.dt.is_some() && spec.substeps.is_some(),
+            fit_latency: spec.embodiment.is_none(),
+            tracking_tolerance_px: crate::pusher::tracking_tolerance_px(spec),
+            steps: 0,
             last_contact: false,
             identifier,
             radius_px: radius,
-            slide: SlideId::from_table_friction(spec.table_friction),
+            slide: SlideId::from_spec(
+                spec.table_friction,
+                spec.block_damping_tau,
+                spec.embodiment.is_some(),
+            ),
             stats: Stats::default(),
             debug: std::env::var_os("CONTACT_DEBUG").is_some(),
         })
@@ -301,6 +325,27 @@ impl Episode {
     }
 }
 
+impl Episode {
+    /// Refits the action latency (and the gains where the spec withholds them) when the last
+    /// prediction of the pusher missed the observation `p`, px.
+    fn identify_drive(&mut self, p: Point) {
+        self.drive.observe(p);
+        let Some((_, _, predicted)) = &self.last else {
+            return;
+        };
+        let missed = norm(sub(predicted.pusher.p, p)) > self.tracking_tolerance_px;
+        if !missed || !self.fit_latency || !DRIVE_REFITS_AT.contains(&self.steps) {
+            return;
+        }
+        let fitted = self.drive.fit_delay(&self.model.pusher, !self.gains_given);
+        if fitted != self.model.pusher
+            && self.drive.replay_error(&fitted) < self.drive.replay_error(&self.model.pusher)
+        {
+            self.model.pusher = fitted;
+        }
+    }
+}
+
 impl Controller for ContactController {
     fn reset(&mut self, spec: &TaskSpec) -> Result<(), ControlError> {
         self.episode = None;
@@ -320,6 +365,7 @@ impl Controller for ContactController {
                 "non-finite observation {obs:?}"
             )));
         }
+        ep.identify_drive([obs[0], obs[1]]);
         let s = ep.estimate(&obs);
         ep.identify(&s);
         let touching = ep.last_contact || ep.model.gap(&s) < 1.0;
@@ -339,16 +385,25 @@ impl Controller for ContactController {
             stats: &ep.stats,
             debug: ep.debug,
         };
-        let a = phases::act(&ctx, &mut ep.phase, &s);
+        // Under latency the action sent now is applied after those still in flight: plan
+        // from the state they will have made.
+        let in_flight = ep.drive.in_flight();
+        let ahead = in_flight
+            .iter()
+            .fold(s, |st, &target| ep.model.step(&st, target).0);
+        let a = phases::act(&ctx, &mut ep.phase, &ahead);
         let a = clamp_to_box(a, ep.action_bounds);
         let a = if a.iter().all(|v| v.is_finite()) {
             a
         } else {
             s.pusher.p
         };
-        let (predicted, report) = ep.model.step(&s, a);
-        ep.last = Some((s, a, predicted));
+        let applied = in_flight.first().copied().unwrap_or(a);
+        let (predicted, report) = ep.model.step(&s, applied);
+        ep.last = Some((s, applied, predicted));
         ep.last_contact = report.contact_substeps > 0;
+        ep.drive.act(a);
+        ep.steps += 1;
         Ok(a)
     }
 }
