@@ -229,19 +229,31 @@ impl SlideId {
 mod tests {
     use super::*;
 
-    /// A block released at `v` (px/s) decelerating at `a` (px/s²), observed every `t` s.
-    fn release(id: &mut SlideId, v: f64, a: f64, t: f64) {
+    /// A block pushed at `v` (px/s) for a step, then released, observed every `t` s while
+    /// `coast` moves it: `coast(speed)` gives one step's slide (px) and the speed after it.
+    fn observe_release(id: &mut SlideId, v: f64, t: f64, coast: impl Fn(f64) -> (f64, f64)) {
         let mut x = 100.0;
         id.observe([x, 50.0], true, t);
         x += v * t;
         id.observe([x, 50.0], true, t);
         let mut speed = v;
         for _ in 0..20 {
-            let dt_stop = (speed / a).min(t);
-            x += speed * dt_stop - 0.5 * a * dt_stop * dt_stop;
-            speed = (speed - a * dt_stop).max(0.0);
+            let (dx, after) = coast(speed);
+            x += dx;
+            speed = after;
             id.observe([x, 50.0], false, t);
         }
+    }
+
+    /// A block released at `v` (px/s) decelerating at `a` (px/s²), observed every `t` s.
+    fn release(id: &mut SlideId, v: f64, a: f64, t: f64) {
+        observe_release(id, v, t, |speed| {
+            let dt_stop = (speed / a).min(t);
+            (
+                speed * dt_stop - 0.5 * a * dt_stop * dt_stop,
+                (speed - a * dt_stop).max(0.0),
+            )
+        });
     }
 
     #[test]
@@ -283,17 +295,8 @@ mod tests {
 
     /// A block released at `v` (px/s) whose velocity decays as exp(−t/τ), observed every `t` s.
     fn viscous_release(id: &mut SlideId, v: f64, tau: f64, t: f64) {
-        let mut x = 100.0;
-        id.observe([x, 50.0], true, t);
-        x += v * t;
-        id.observe([x, 50.0], true, t);
-        let mut speed = v;
-        for _ in 0..20 {
-            let kept = (-t / tau).exp();
-            x += speed * tau * (1.0 - kept);
-            speed *= kept;
-            id.observe([x, 50.0], false, t);
-        }
+        let kept = (-t / tau).exp();
+        observe_release(id, v, t, |speed| (speed * tau * (1.0 - kept), speed * kept));
     }
 
     #[test]
