@@ -58,23 +58,49 @@ pub struct ContactConfig {
 /// end, where it meets the block, at the motion limits' deceleration).
 pub const APPROACH_OVER_PUSH_SPEED: f64 = 3.0;
 
+/// How the speed caps of a planar world whose block slides (a perturbed world's viscous
+/// damping) differ from an arm's table, where the caps above hold throughout.
+///
+/// The slide only matters where the disc lets go, so in a planar world the cruise may run
+/// [`PLANAR_CRUISE_OVER_PUSH_SPEED`] times the slide-limited speed and slow to it over a
+/// finish stretched [`PLANAR_FINISH_STRETCH`] times; approaches may run
+/// [`PLANAR_APPROACH_OVER_PUSH_SPEED`] times as fast. Measured on Push-T, `full`, perturbed
+/// worlds: seeds 0..99 87 % → 94 %, held-out seeds 200..399 85.0 % → 93.0 % (a push capped at
+/// the release speed over its whole path ran out of steps). The arms' rows were measured with
+/// the caps above and keep them.
+pub const PLANAR_CRUISE_OVER_PUSH_SPEED: f64 = 5.0;
+/// See [`PLANAR_CRUISE_OVER_PUSH_SPEED`].
+pub const PLANAR_FINISH_STRETCH: f64 = 3.0;
+/// See [`PLANAR_CRUISE_OVER_PUSH_SPEED`].
+pub const PLANAR_APPROACH_OVER_PUSH_SPEED: f64 = 10.0;
+
 impl ContactConfig {
     /// The tunables with the push speeds capped so that the block's slide after release,
     /// as identified so far, stays within [`PhaseConfig::slide_allow_px`]; approaches, which
-    /// touch the block only where they end, may go [`APPROACH_OVER_PUSH_SPEED`] times as fast.
+    /// touch the block only where they end, may go [`APPROACH_OVER_PUSH_SPEED`] times as fast
+    /// (in a `planar` world the caps of [`PLANAR_CRUISE_OVER_PUSH_SPEED`]).
     /// Where the block slides, a single push that keeps straying is given up for a staged
     /// one ([`phases::LOOPED_PUSH_REPLANS`]).
-    fn capped(&self, slide: &SlideId) -> (PlannerConfig, PhaseConfig) {
+    fn capped(&self, slide: &SlideId, planar: bool) -> (PlannerConfig, PhaseConfig) {
         let (mut planner, mut phases) = (self.planner, self.phases);
         let v = slide.push_speed_limit_px_s(phases.slide_allow_px);
-        planner.push_speed_px_s = planner.push_speed_px_s.min(v);
-        phases.cruise_push_speed_px_s = phases.cruise_push_speed_px_s.min(v);
-        if v.is_finite() {
-            phases.looped_push_replans = Some(phases::LOOPED_PUSH_REPLANS);
+        if !v.is_finite() {
+            return (planner, phases);
         }
-        let approach = APPROACH_OVER_PUSH_SPEED * v;
-        planner.approach_speed_px_s = planner.approach_speed_px_s.min(approach);
-        phases.motion.v_max_px_s = phases.motion.v_max_px_s.min(approach);
+        let (cruise, approach) = if planar {
+            phases.finish_px *= PLANAR_FINISH_STRETCH;
+            (
+                PLANAR_CRUISE_OVER_PUSH_SPEED,
+                PLANAR_APPROACH_OVER_PUSH_SPEED,
+            )
+        } else {
+            (1.0, APPROACH_OVER_PUSH_SPEED)
+        };
+        planner.push_speed_px_s = planner.push_speed_px_s.min(v);
+        phases.cruise_push_speed_px_s = phases.cruise_push_speed_px_s.min(cruise * v);
+        phases.looped_push_replans = Some(phases::LOOPED_PUSH_REPLANS);
+        planner.approach_speed_px_s = planner.approach_speed_px_s.min(approach * v);
+        phases.motion.v_max_px_s = phases.motion.v_max_px_s.min(approach * v);
         (planner, phases)
     }
 }
@@ -97,9 +123,10 @@ struct Episode {
     drive: PusherId,
     /// Whether the spec states the PD gains, dt and substeps.
     gains_given: bool,
-    /// Whether the drive's latency is identified: in the planar worlds (an arm's tip lags
-    /// its reference through the arm's dynamics, which a step delay does not describe).
-    fit_latency: bool,
+    /// Whether the world is planar (no arm): there the drive's latency is identified (an
+    /// arm's tip lags its reference through the arm's dynamics, which a step delay does not
+    /// describe) and a sliding block gets the planar speed caps.
+    planar: bool,
     /// How far (px) an observed pusher position may miss the drive's prediction before the
     /// drive and the latency are refitted.
     tracking_tolerance_px: f64,
@@ -255,7 +282,7 @@ impl Episode {
             last: None,
             drive: PusherId::default(),
             gains_given: spec.pd_gains.is_some() && spec.dt.is_some() && spec.substeps.is_some(),
-            fit_latency: spec.embodiment.is_none(),
+            planar: spec.embodiment.is_none(),
             tracking_tolerance_px: crate::pusher::tracking_tolerance_px(spec),
             steps: 0,
             last_contact: false,
@@ -359,7 +386,7 @@ impl Episode {
             return;
         };
         let missed = norm(sub(predicted.pusher.p, p)) > self.tracking_tolerance_px;
-        if !missed || !self.fit_latency || !DRIVE_REFITS_AT.contains(&self.steps) {
+        if !missed || !self.planar || !DRIVE_REFITS_AT.contains(&self.steps) {
             return;
         }
         let fitted = self.drive.fit_delay(&self.model.pusher, !self.gains_given);
@@ -396,7 +423,7 @@ impl Controller for ContactController {
         let touching = ep.last_contact || ep.model.gap(&s) < 1.0;
         ep.slide
             .observe([s.pose[0], s.pose[1]], touching, ep.model.pusher.step_s());
-        let (plan_cfg, cfg) = self.config.capped(&ep.slide);
+        let (plan_cfg, cfg) = self.config.capped(&ep.slide, ep.planar);
         let ctx = Context {
             shape: &ep.shape,
             model: &ep.model,
