@@ -41,9 +41,10 @@ use crate::model::identify::{
 use crate::model::shape::BlockShape;
 use crate::{Action, ControlError, Controller, Observation};
 use face_pushes::ContactLibrary;
-use model::{ModelState, QuasiStaticModel};
+use model::{MAX_STRETCH_STEPS, ModelState, QuasiStaticModel, Stretch, StretchReplay};
 use phases::{Context, Phase, PhaseConfig, Stats};
 use planner::{Arena, PlannerConfig};
+use std::collections::VecDeque;
 
 /// Tunables of the contact controller.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -73,6 +74,13 @@ pub const PLANAR_CRUISE_OVER_PUSH_SPEED: f64 = 5.0;
 pub const PLANAR_FINISH_STRETCH: f64 = 3.0;
 /// See [`PLANAR_CRUISE_OVER_PUSH_SPEED`].
 pub const PLANAR_APPROACH_OVER_PUSH_SPEED: f64 = 10.0;
+
+/// Steps of the stretches the mass-property fit replays in a planar world (one on an arm,
+/// whose rows were measured with one). Push-T, `shape`, perturbed worlds, with the pusher
+/// filtered through its drive ([`PusherId::filtered`]): seeds 0..199 37.0 % → 44.0 %,
+/// held-out seeds 200..399 32.5 % → 46.0 % (one-step samples from noisy starts read the
+/// observation noise as mass properties).
+pub const PLANAR_STRETCH_STEPS: usize = 3;
 
 impl ContactConfig {
     /// The tunables with the push speeds capped so that the block's slide after release,
@@ -135,7 +143,10 @@ struct Episode {
     /// Whether the last modelled step had the disc on the block.
     last_contact: bool,
     /// Online estimate of the withheld mass distribution (`None` when the spec gives it).
-    identifier: Option<ReplayFit<ModelState>>,
+    identifier: Option<ReplayFit<Stretch>>,
+    /// The consecutive push steps that ended at the last one (state before, action), for
+    /// the mass-property fit's stretches.
+    stretch: VecDeque<(ModelState, Point)>,
     /// Online estimate of the withheld disc–block friction (`None` when the spec gives it).
     friction_fit: Option<FrictionFit<ModelState>>,
     /// Disc radius, px.
@@ -287,6 +298,7 @@ impl Episode {
             steps: 0,
             last_contact: false,
             identifier,
+            stretch: VecDeque::with_capacity(PLANAR_STRETCH_STEPS),
             friction_fit: match stated_friction {
                 Some(_) => None,
                 None => Some(FrictionFit::new(FrictionConfig::default())),
@@ -318,6 +330,16 @@ impl Episode {
                 };
                 s.pusher.v = self.model.pusher.predict(start, *action).v;
             }
+            // Noisy observations, mass properties withheld: the pusher where its drive's
+            // replay puts it, so the fit's stretches start from it (under `full` it measured
+            // no better: perturbed Push-T 95.5 % → 91.5 %, held out 93.0 % → 94.0 %).
+            let filter = self.planar && self.identifier.is_some();
+            if let Some(p) = filter
+                .then(|| self.drive.filtered(&self.model.pusher))
+                .flatten()
+            {
+                s.pusher = p;
+            }
             let err = norm(sub(
                 [predicted.pose[0], predicted.pose[1]],
                 [s.pose[0], s.pose[1]],
@@ -343,9 +365,6 @@ impl Episode {
         let Some((prev, action, _)) = self.last else {
             return;
         };
-        if !self.last_contact {
-            return;
-        }
         let moved = norm(sub([s.pose[0], s.pose[1]], [prev.pose[0], prev.pose[1]]));
         let near_wall = |pose: [f64; 3]| {
             self.shape
@@ -353,7 +372,8 @@ impl Episode {
                 .iter()
                 .any(|&v| !self.arena.inside(to_world(pose, v), 4.0))
         };
-        if moved < 0.2 || near_wall(prev.pose) || near_wall(s.pose) {
+        if !self.last_contact || moved < 0.2 || near_wall(prev.pose) || near_wall(s.pose) {
+            self.stretch.clear();
             return;
         }
         let sample = Sample {
@@ -361,9 +381,27 @@ impl Episode {
             action,
             observed: s.pose,
         };
+        let steps = if self.planar { PLANAR_STRETCH_STEPS } else { 1 };
+        if self.stretch.len() >= steps {
+            self.stretch.pop_front();
+        }
+        self.stretch.push_back((prev, action));
         if let Some(id) = self.identifier.as_mut() {
-            id.record(sample);
-            if id.refine(&self.model, 2) {
+            let mut lead = [[0.0; 2]; MAX_STRETCH_STEPS - 1];
+            let lead_len = self.stretch.len() - 1;
+            for (l, (_, a)) in lead.iter_mut().zip(&self.stretch) {
+                *l = *a;
+            }
+            id.record(Sample {
+                start: Stretch {
+                    start: self.stretch[0].0,
+                    lead,
+                    lead_len,
+                },
+                action,
+                observed: s.pose,
+            });
+            if id.refine(&StretchReplay(&self.model), 2) {
                 self.model.params = id.estimate();
                 self.lib = ContactLibrary::new(&self.shape, &self.model.params, self.radius_px);
             }

@@ -356,6 +356,38 @@ impl OneStepModel for QuasiStaticModel {
     }
 }
 
+/// Most steps of one [`Stretch`].
+pub const MAX_STRETCH_STEPS: usize = 6;
+
+/// A run of consecutive push steps replayed as one identification sample: the state at its
+/// start and the actions of every step before the last (the last is the sample's own
+/// action). Over a stretch the block moves several times as far as in one step while the
+/// observation noise of its start stays the same, so the mass properties are read off a
+/// signal several times stronger.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stretch {
+    /// The estimated state at the stretch's start.
+    pub start: ModelState,
+    /// Actions of the steps before the last, px (`lead_len` of them).
+    pub lead: [Point; MAX_STRETCH_STEPS - 1],
+    /// How many of `lead` are used.
+    pub lead_len: usize,
+}
+
+/// [`QuasiStaticModel`] replaying a [`Stretch`]: what the mass-property fit replays.
+pub struct StretchReplay<'a>(pub &'a QuasiStaticModel);
+
+impl OneStepModel for StretchReplay<'_> {
+    type State = Stretch;
+
+    fn predict_pose(&self, params: &Inertia, start: &Stretch, action: Point) -> [f64; 3] {
+        let s = start.lead[..start.lead_len]
+            .iter()
+            .fold(start.start, |s, &a| self.0.step_with(params, &s, a).0);
+        self.0.step_with(params, &s, action).0.pose
+    }
+}
+
 impl FrictionModel for QuasiStaticModel {
     type State = ModelState;
 

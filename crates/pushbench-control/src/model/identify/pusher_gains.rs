@@ -10,6 +10,8 @@
 //! in a few iterations. While an action is in flight the world holds the pusher where the
 //! reset put it (the harness's latency channel), which is what the replay assumes too.
 
+#[cfg(test)]
+use pushbench_planar::geometry::dist;
 use pushbench_planar::geometry::{Point, sub};
 use pushbench_planar::pusher::{PusherModel, PusherState};
 
@@ -21,6 +23,15 @@ pub const MAX_DELAY_STEPS: usize = 4;
 /// step up to 6, then more sparsely): the delay and the gains are constants of the episode, so
 /// a few fits on a growing record settle them, and each fit replays the whole record.
 pub const DRIVE_REFITS_AT: [u32; 12] = [1, 2, 3, 4, 5, 6, 8, 10, 14, 20, 30, 45];
+
+/// Observation residuals below this RMS are rounding, not noise, px.
+pub const NOISE_FLOOR_PX: f64 = 0.05;
+/// Steps of residuals [`PusherId::filtered`] judges the noise by.
+pub const NOISE_WINDOW_STEPS: usize = 8;
+/// Lag-1 correlation of the residuals above which they are a drive error, not noise.
+pub const NOISE_MAX_CORRELATION: f64 = 0.5;
+/// Weight of the newest residual in [`PusherId::filtered`]'s running mean.
+pub const NOISE_FILTER_GAIN: f64 = 0.2;
 
 /// Replays actions through a candidate pusher drive and delay, and fits them.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -222,6 +233,62 @@ impl PusherId {
         make(kp, kv)
     }
 
+    /// The pusher now, filtered where the observations are noisy (`None` where they are not).
+    ///
+    /// The drive is deterministic, so replaying every action through `model` from the reset
+    /// gives the pusher's path without observation noise; the replay's residuals against
+    /// the observations are that noise plus whatever the drive misses. When the recent
+    /// residuals look like noise (RMS above [`NOISE_FLOOR_PX`], no step-to-step
+    /// correlation and no mean beyond three standard errors: a wrong drive or an unfitted
+    /// delay misses smoothly), the estimate is the
+    /// replay corrected by a running mean of the residuals ([`NOISE_FILTER_GAIN`]), which
+    /// follows slow drive errors and averages the noise out. gym_pusht's observations are
+    /// exact: there the replay matches them to rounding and this is `None`.
+    pub fn filtered(&self, model: &PusherModel) -> Option<PusherState> {
+        let n = self.observed_steps();
+        if n < NOISE_WINDOW_STEPS {
+            return None;
+        }
+        let p0 = *self.positions.first()?;
+        let mut s = at_rest(p0);
+        let mut bias = [0.0, 0.0];
+        let mut recent = Vec::with_capacity(NOISE_WINDOW_STEPS);
+        for k in 0..n {
+            s = model.step(s, self.applied(k).unwrap_or(p0));
+            let r = sub(self.positions[k + 1], s.p);
+            for (b, r) in bias.iter_mut().zip(r) {
+                *b += NOISE_FILTER_GAIN * (r - *b);
+            }
+            if k + NOISE_WINDOW_STEPS >= n {
+                recent.push(r);
+            }
+        }
+        let m = recent.len() as f64;
+        let mean = recent
+            .iter()
+            .fold([0.0, 0.0], |a, r| [a[0] + r[0] / m, a[1] + r[1] / m]);
+        let dev: Vec<Point> = recent.iter().map(|r| sub(*r, mean)).collect();
+        let var: f64 = dev.iter().map(|d| d[0] * d[0] + d[1] * d[1]).sum::<f64>() / m;
+        if var.sqrt() < NOISE_FLOOR_PX {
+            return None;
+        }
+        let lag1: f64 = dev
+            .windows(2)
+            .map(|w| w[0][0] * w[1][0] + w[0][1] * w[1][1])
+            .sum::<f64>()
+            / (m - 1.0);
+        // White noise neither persists from step to step nor leaves a mean beyond three
+        // standard errors; a drive error does one or the other.
+        let mean_sq = mean[0] * mean[0] + mean[1] * mean[1];
+        if lag1 > NOISE_MAX_CORRELATION * var || mean_sq > 9.0 * var / m {
+            return None;
+        }
+        Some(PusherState {
+            p: [s.p[0] + bias[0], s.p[1] + bias[1]],
+            v: s.v,
+        })
+    }
+
     /// Steps recorded.
     pub fn len(&self) -> usize {
         self.actions.len()
@@ -331,5 +398,77 @@ mod tests {
         let (_, s) = delayed_run(&truth, 2, 0.0);
         let v = id.velocity(&truth);
         assert!((v[0] - s.v[0]).abs() < 1e-9 && (v[1] - s.v[1]).abs() < 1e-9);
+    }
+
+    /// Uniform white noise of standard deviation `sigma` from a fixed LCG (no dependency).
+    fn white(state: &mut u64, sigma: f64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let u = (*state >> 11) as f64 / (1u64 << 53) as f64;
+        (2.0 * u - 1.0) * 3f64.sqrt() * sigma
+    }
+
+    /// What [`PusherId::filtered`] gives, step by step, against the true pusher.
+    fn filter_run(
+        truth: &PusherModel,
+        assumed: &PusherModel,
+        noise_px: f64,
+    ) -> Vec<(Option<Point>, Point, Point)> {
+        let mut id = PusherId::default();
+        let mut rng = 7u64;
+        let mut s = at_rest([200.0, 200.0]);
+        id.observe(s.p);
+        let mut out = Vec::new();
+        for k in 0..60 {
+            let a = [
+                200.0 + 60.0 * (k as f64 * 0.3).sin(),
+                200.0 + 40.0 * (k as f64 * 0.2).cos(),
+            ];
+            id.act(a);
+            s = truth.step(s, a);
+            let seen = [
+                s.p[0] + white(&mut rng, noise_px),
+                s.p[1] + white(&mut rng, noise_px),
+            ];
+            id.observe(seen);
+            out.push((id.filtered(assumed).map(|f| f.p), seen, s.p));
+        }
+        out
+    }
+
+    #[test]
+    fn the_filter_averages_white_noise_and_leaves_exact_or_misdriven_observations_alone() {
+        let truth = PusherModel::gym_pusht();
+        // gym_pusht's observations are exact: nothing to filter.
+        assert!(
+            filter_run(&truth, &truth, 0.0)
+                .iter()
+                .all(|(f, _, _)| f.is_none())
+        );
+        // A wrong drive misses smoothly, which is not noise.
+        let wrong = PusherModel::new([70.0, 26.0], 0.01, 10, 15.0);
+        let w = filter_run(&truth, &wrong, 0.0);
+        assert!(w.iter().all(|(f, _, _)| f.is_none()));
+        // σ = 1 px of white noise: filtered (after the window fills) and closer to the truth.
+        let run = filter_run(&truth, &truth, 1.0);
+        let tail = &run[20..];
+        let on = tail.iter().filter(|(f, _, _)| f.is_some()).count();
+        assert!(
+            on * 10 >= tail.len() * 9,
+            "{on} of {} steps filtered",
+            tail.len()
+        );
+        let tail: Vec<_> = tail.iter().filter(|(f, _, _)| f.is_some()).collect();
+        let rms = |e: &mut dyn Iterator<Item = f64>| {
+            let v: Vec<f64> = e.collect();
+            (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
+        };
+        let seen = rms(&mut tail.iter().map(|(_, o, t)| dist(*o, *t)));
+        let filtered = rms(&mut tail.iter().map(|(f, _, t)| dist(f.unwrap(), *t)));
+        assert!(
+            seen > 1.0 && filtered < 0.5 * seen,
+            "seen {seen} px, filtered {filtered} px"
+        );
     }
 }
