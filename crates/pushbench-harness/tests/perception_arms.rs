@@ -77,16 +77,13 @@ fn franka_camera_accuracy_for_t_and_every_letter() {
     check(&report(Embodiment::Franka, 2, 30, false));
 }
 
-/// The T and every letter on the UR5e's camera, with random goals. Open (docs/vision.md,
-/// "What is left"): three shapes fail their worst-frame bound, and the overall angle p99
-/// (69.1°) fails too. X: 34.4 px / 69.1° (struck and turned 44° in a step, the warm fit stays
-/// in a wrong basin at an RMS residual of 0.30–0.34, under the 0.35 re-search limit, while the
-/// true pose fits at 0.07). Q: 179.4° (spun 45–90° a step, it locks onto its half turn at 0.12).
-/// O: 9.0 px / 21.0°. In the O's frame, and in the 8–13 px errors of E, F, H, K, M, P, W, the
-/// block is pressed against the far rail, tilted about 5° and lifted about 8 mm, and the flat
-/// block's fit lands too far away.
+/// The T and every letter on the UR5e's camera, with random goals. The frames that once
+/// failed it (docs/vision.md, "The arms' camera"): X struck and turned 44° in a step (a warm
+/// fit in a wrong basin under the absolute residual limit: re-searched when the residual
+/// doubles), Q spun 45–90° a step (its half turn: re-searched when the fit jumps), blocks
+/// tilted against the far rail (the flat block's fit beyond the rail: moved back) and the O
+/// tipped there (its turn loosely determined: the fit held by the track wins the tie).
 #[test]
-#[ignore = "UR5e: X 34.4 px / 69.1°, Q 179.4° (half-turn lock), O 9.0 px / 21.0° (block tilted against the far rail); open"]
 fn ur5e_camera_accuracy_for_t_and_every_letter() {
     check(&report(Embodiment::Ur5e, 2, 30, true));
 }

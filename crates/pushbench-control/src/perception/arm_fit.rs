@@ -17,7 +17,7 @@
 //! not constrain (an arm over half the block), so occluded frames degrade to the prediction
 //! instead of drifting.
 
-use pushbench_planar::constants::WALL_LINES_PX;
+use pushbench_planar::constants::{WALL_INNER, WALL_LINES_PX};
 use pushbench_sim::geometry::Point;
 
 use super::arm_segment::{ArmSegmentation, PixelClass};
@@ -383,6 +383,43 @@ impl TopFaceProblem<'_> {
             .map(|(p, _)| self.refine(*p, &SEARCH_STAGES, None))
             .collect()
     }
+}
+
+/// How far beyond the rails' inner faces a fitted outline may reach, px. Measured on the
+/// UR5e's accuracy frames (`tests/perception_arms.rs`): true poses of blocks pressed against
+/// a rail reach up to 6 px beyond its inner face (contact softness, tilts up to 5°), while
+/// the flat block's fits of the same frames reached 11–17 px beyond.
+pub const RAIL_ALLOWANCE_PX: f64 = 6.0;
+
+/// `pose` translated the least that keeps the block's outline within [`RAIL_ALLOWANCE_PX`]
+/// of the rails' inner faces: the rails (higher than the block) hold it, and a fit beyond
+/// them is the one view's ambiguity between a top face lifted by a tilt against a rail and
+/// one farther away (the ray's planar point moves with its height). An outline wider than
+/// the arena is left alone.
+pub fn inside_rails(template: &ShapeTemplate, pose: [f64; 3]) -> [f64; 3] {
+    let (s, c) = pose[2].sin_cos();
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    for b in &template.exterior {
+        let w = [c * b[0] - s * b[1], s * b[0] + c * b[1]];
+        for k in 0..2 {
+            lo[k] = lo[k].min(pose[k] + w[k]);
+            hi[k] = hi[k].max(pose[k] + w[k]);
+        }
+    }
+    let (wall_lo, wall_hi) = (
+        WALL_INNER[0] - RAIL_ALLOWANCE_PX,
+        WALL_INNER[1] + RAIL_ALLOWANCE_PX,
+    );
+    let mut out = pose;
+    for k in 0..2 {
+        let (under, over) = ((wall_lo - lo[k]).max(0.0), (hi[k] - wall_hi).max(0.0));
+        if under > 0.0 && over > 0.0 {
+            continue;
+        }
+        out[k] += under - over;
+    }
+    out
 }
 
 /// Ramp half widths (in pitches) of a fit from a far start.

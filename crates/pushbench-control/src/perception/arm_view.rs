@@ -14,7 +14,8 @@ use pushbench_sim::render::Rgb8Image;
 use pushbench_sim::spec::{CameraSpec, TaskSpec};
 
 use super::arm_fit::{
-    SEARCH_STAGES, TIP_BOTTOM_MM, TIP_THICKNESS_MM, TipProblem, TopFaceProblem, TopFit, WARM_STAGES,
+    SEARCH_STAGES, TIP_BOTTOM_MM, TIP_THICKNESS_MM, TipProblem, TopFaceProblem, TopFit,
+    WARM_STAGES, inside_rails,
 };
 use super::arm_segment::ArmSegmentation;
 use super::calibrate::to_body;
@@ -35,6 +36,18 @@ pub const ARM_MIN_VISIBLE: f64 = 0.35;
 pub const TIP_GAIN: f64 = 0.5;
 /// Frames in a row the block may be hidden (coasted) before perception reports a failure.
 pub const ARM_MAX_COAST_FRAMES: usize = 100;
+/// A warm fit whose RMS label residual exceeds the last accepted fit's by this factor (plus
+/// [`ARM_RMS_JUMP_ABS`]) is checked by a global search: a block struck and turned tens of
+/// degrees in a step leaves the warm start in a wrong basin whose residual (0.30–0.34)
+/// stays under [`ARM_RMS_LIMIT`], while the true pose fits at about 0.07.
+pub const ARM_RMS_JUMP_FACTOR: f64 = 2.0;
+/// The absolute part of the relative residual test, RMS.
+pub const ARM_RMS_JUMP_ABS: f64 = 0.05;
+/// A warm fit that moved the block more than this from the last tracked pose (px, the
+/// angle counted at the block's radius) is checked by a global search: a block spun
+/// 45–90° in a step lands a near-symmetric shape (the Q) on its half turn, which fits well
+/// enough to pass every residual test.
+pub const ARM_JUMP_PX: f64 = 30.0;
 
 /// The arm camera's per-episode state.
 #[derive(Debug, Clone)]
@@ -50,6 +63,8 @@ pub struct ArmView {
     lower: Vec<[f64; 2]>,
     /// Block frames coasted in a row.
     pub coasted_frames: usize,
+    /// RMS label residual of the last accepted block fit.
+    last_rms: Option<f64>,
     /// Where the tip was seen on the last frame that showed no block before any did (the arm
     /// standing over the block at reset), and how many such frames there were.
     hidden_start: Option<([f64; 2], usize)>,
@@ -78,13 +93,19 @@ impl ArmView {
             height_mm,
             seg: ArmSegmentation::default(),
             coasted_frames: 0,
+            last_rms: None,
             hidden_start: None,
         })
     }
 }
 
-/// The best of candidate fits: the lowest residual, ties (within 10 %) to the one nearest
-/// the track.
+/// Residual ratio within which candidate fits tie (and the one nearest the track wins): a
+/// frame the flat block does not explain (tilted) leaves a near-symmetric O's residual within
+/// 13 % over 30° of turn, and the fit held by the track is among them.
+pub const ARM_TIE_FACTOR: f64 = 1.15;
+
+/// The best of candidate fits: the lowest residual, ties (within [`ARM_TIE_FACTOR`]) to the
+/// one nearest the track.
 fn pick(cands: &[TopFit], prior: Option<[f64; 3]>, radius_px: f64) -> Option<TopFit> {
     let best = cands
         .iter()
@@ -95,7 +116,7 @@ fn pick(cands: &[TopFit], prior: Option<[f64; 3]>, radius_px: f64) -> Option<Top
     };
     cands
         .iter()
-        .filter(|f| f.rms.is_finite() && f.rms <= best.rms * 1.1 + 0.005)
+        .filter(|f| f.rms.is_finite() && f.rms <= best.rms * ARM_TIE_FACTOR + 0.005)
         .min_by(|a, b| {
             let d = |f: &TopFit| {
                 (f.pose[0] - prior[0]).hypot(f.pose[1] - prior[1])
@@ -207,17 +228,36 @@ impl Perception {
             height_mm: view.height_mm,
         };
         let pred = self.tracker.predict_block();
+        let last = self.tracker.block();
         let good = |f: &TopFit| f.rms < ARM_RMS_LIMIT;
+        // A warm fit is kept unless its residual is too high, much higher than the last
+        // frame's, or it moved the block farther in a step than a push does.
+        let trusted = |f: &TopFit| {
+            let jumped = last.is_some_and(|b| {
+                (f.pose[0] - b[0]).hypot(f.pose[1] - b[1])
+                    + angle_diff(f.pose[2], b[2]).abs() * template.radius_px
+                    > ARM_JUMP_PX
+            });
+            let worse = view
+                .last_rms
+                .is_some_and(|r| f.rms > ARM_RMS_JUMP_FACTOR * r + ARM_RMS_JUMP_ABS);
+            good(f) && !jumped && !worse
+        };
         let warm = pred.map(|p| problem.refine(p, &WARM_STAGES, Some(p)));
         let mut searched = false;
         let fit = match warm {
-            Some(f) if good(&f) => Some(f),
+            Some(f) if trusted(&f) => Some(f),
             other => {
                 searched = true;
                 let mut cands = problem.global_search(3);
                 cands.extend(other);
+                // From the last tracked pose: freely, and warm, held by a prior toward it.
+                // Where the frame leaves the pose loosely determined (a near-symmetric O
+                // tilted against a rail: its residual within 0.03 over 30°), the held fit is
+                // the explanation nearest the track, which `pick` prefers among ties.
                 if let Some(b) = self.tracker.block() {
                     cands.push(problem.refine(b, &SEARCH_STAGES, None));
+                    cands.push(problem.refine(b, &WARM_STAGES, Some(b)));
                 }
                 let best = pick(&cands, self.tracker.block(), template.radius_px);
                 // With no track yet (the first frame: the arm may stand over the block at
@@ -230,6 +270,9 @@ impl Perception {
                 }
             }
         };
+        if let Some(f) = &fit {
+            view.last_rms = Some(f.rms);
+        }
         let (mut pose, rms, coasted) = match (fit, pred) {
             (Some(f), _) if f.visible >= ARM_MIN_VISIBLE => (f.pose, f.rms, false),
             (Some(f), _) => (f.pose, f.rms, true),
@@ -256,13 +299,17 @@ impl Perception {
         if let Some(prev) = self.tracker.block() {
             pose[2] = prev[2] + angle_diff(pose[2], prev[2]);
         }
+        // The rails hold the block: a fit beyond them is a lifted block's top face seen too far
+        // away (pressed against a rail, the block tilts and lifts). The reported pose is moved
+        // back; the track keeps the fit, so the next warm start is the frame's own.
+        let reported = inside_rails(template, pose);
         // The tip cannot be inside the block: an estimate that is (noise) is moved out along
         // the outline's normal to touching.
-        let ts = template.sample(to_body(pose, agent));
+        let ts = template.sample(to_body(reported, agent));
         let mut gap = ts.sd_px - self.pusher_radius_px;
         let gn = ts.grad_sd[0].hypot(ts.grad_sd[1]);
         if gap < 0.0 && gn > 1e-6 {
-            let (s, c) = pose[2].sin_cos();
+            let (s, c) = reported[2].sin_cos();
             let g = [ts.grad_sd[0] / gn, ts.grad_sd[1] / gn];
             let gw = [c * g[0] - s * g[1], s * g[0] + c * g[1]];
             agent = [agent[0] - gap * gw[0], agent[1] - gap * gw[1]];
@@ -270,8 +317,8 @@ impl Perception {
         }
         self.tracker.update(agent, pose, gap < 3.0);
         Ok(Estimate {
-            state: state_of(agent, pose),
-            block_pose: pose,
+            state: state_of(agent, reported),
+            block_pose: reported,
             block_rms: rms,
             searched,
             coasted,
